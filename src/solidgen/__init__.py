@@ -1,0 +1,1 @@
+"""solidgen: procedural solid modeling over one CSG tree."""
