@@ -209,7 +209,7 @@ def polygon(points: Sequence[Sequence[float]], paths: Sequence[Sequence[int]] | 
 
 def prism(base: np.ndarray, h: float, *, center: bool = False) -> Solid:
     """A right prism: the polygon `base` (n, 2) swept up by `h`."""
-    shape = Shape.from_polygons([base], fill_rule="positive")
+    shape = Shape.from_polygons([base])
     if shape.is_empty() or h <= 0:
         return Solid()
     solid = Solid(shape.section.extrude(h))
@@ -228,11 +228,13 @@ def pyramid(base: np.ndarray, h: float, *, center: bool = False) -> Solid:
 
 
 def torus(R: float, r: float, major_fragments: int, minor_fragments: int) -> Solid:
-    """A ring torus around Z: tube radius `r` at distance `R` from the axis."""
+    """A ring torus around Z: OpenSCAD's rotate_extrude() translate([R, 0]) circle(r)."""
+    from solidgen.geom.ops import rotate_extrude
+
     if r <= 0 or R <= r:
         raise InvalidArgument(f"torus needs 0 < r < R (got R={R}, r={r}); a spindle torus is not a manifold")
-    ring = circle_points(r, minor_fragments) + [R, 0]
-    return Solid(Shape.from_polygons([ring]).section.revolve(major_fragments, 360.0))
+    ring = Shape.from_polygons([circle_points(r, minor_fragments) + [R, 0]])
+    return rotate_extrude(ring, fragments=major_fragments)
 
 
 def wedge(size: Sequence[float], *, center: bool = False) -> Solid:

@@ -1,0 +1,347 @@
+"""The Python modeling API: OpenSCAD's primitives and operations as functions that build nodes.
+
+Argument names and defaults are OpenSCAD's, so a line of .scad reads the same
+in Python; the special variables are the keywords `fn`, `fa`, `fs`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from solidgen.colors import parse_color
+from solidgen.csg import nodes as N
+from solidgen.errors import InvalidArgument
+from solidgen.geom import transforms as T
+from solidgen.geom.tessellation import circle_points
+
+Number = float | int
+
+
+def _vec(value: Number | Sequence[Number], n: int, what: str) -> tuple[float, ...]:
+    """A scalar repeated n times, or a vector of n numbers (missing entries from a shorter one are errors)."""
+    if isinstance(value, (int, float, np.number)):
+        return (float(value),) * n
+    values = [float(v) for v in value]
+    if len(values) != n:
+        raise InvalidArgument(f"{what} needs a number or a vector of {n} numbers, got {len(values)}")
+    return tuple(values)
+
+
+def _radius(r: Number | None, d: Number | None, default: float, what: str) -> float:
+    if d is not None:
+        return float(d) / 2.0
+    if r is not None:
+        return float(r)
+    return default
+
+
+def _check_special(fn: Number, fa: Number, fs: Number) -> tuple[float, float, float]:
+    if fa <= 0 or fs <= 0:
+        raise InvalidArgument(f"fa and fs must be positive (got fa={fa}, fs={fs})")
+    return float(fn), float(fa), float(fs)
+
+
+def _nodes(items: Iterable[N.Node | Iterable[N.Node]]) -> tuple[N.Node, ...]:
+    """Flatten node arguments: `union(a, b)` and `union([a, b])` mean the same."""
+    out: list[N.Node] = []
+    for item in items:
+        if isinstance(item, N.Node):
+            out.append(item)
+        elif isinstance(item, Iterable) and not isinstance(item, (str, bytes)):
+            out.extend(_nodes(item))
+        else:
+            raise InvalidArgument(f"expected a solidgen node, got {type(item).__name__}")
+    return tuple(out)
+
+
+# -- 3D primitives ----------------------------------------------------------------------
+
+
+def cube(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
+    """A box of `size` (a number or [x, y, z]) with a corner at the origin, or centred."""
+    return N.Cube(size=_vec(size, 3, "cube size"), center=bool(center))
+
+
+def cuboid(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
+    """Another name for `cube`, as the lectures call it."""
+    return cube(size, center)
+
+
+def sphere(r: Number | None = None, *, d: Number | None = None,
+           fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    """A sphere tessellated exactly as OpenSCAD's (rings, no poles)."""
+    fn, fa, fs = _check_special(fn, fa, fs)
+    return N.Sphere(r=_radius(r, d, 1.0, "sphere"), fn=fn, fa=fa, fs=fs)
+
+
+def cylinder(h: Number = 1, r1: Number | None = None, r2: Number | None = None,
+             center: bool = False, *, r: Number | None = None, d: Number | None = None,
+             d1: Number | None = None, d2: Number | None = None,
+             fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    """A cylinder standing on +Z; a cone or frustum when r1 and r2 differ.
+
+    Raises:
+        InvalidArgument: if `h` or a radius is negative.
+    """
+    fn, fa, fs = _check_special(fn, fa, fs)
+    base = _radius(r, d, 1.0, "cylinder")
+    bottom = _radius(r1, d1, base, "cylinder")
+    top = _radius(r2, d2, base, "cylinder")
+    if h < 0 or bottom < 0 or top < 0:
+        raise InvalidArgument(f"cylinder needs h >= 0 and radii >= 0 (got h={h}, r1={bottom}, r2={top})")
+    return N.Cylinder(h=float(h), r1=bottom, r2=top, center=bool(center), fn=fn, fa=fa, fs=fs)
+
+
+def cone(h: Number = 1, r1: Number = 1, r2: Number = 0, center: bool = False, **special: Number) -> N.Node:
+    """A cone (a cylinder whose top radius defaults to 0)."""
+    return cylinder(h, r1, r2, center, **special)
+
+
+def polyhedron(points: Sequence[Sequence[Number]], faces: Sequence[Sequence[int]] | None = None, *,
+               triangles: Sequence[Sequence[int]] | None = None, convexity: int = 1,
+               repair: bool = False) -> N.Node:
+    """A solid from points and faces listed clockwise seen from outside (OpenSCAD's order).
+
+    An invalid face list raises GeometryError on evaluation unless `repair` is set.
+    """
+    faces = faces if faces is not None else triangles
+    if faces is None:
+        raise InvalidArgument("polyhedron needs faces (a list of point-index lists)")
+    pts = [tuple(float(x) for x in p) for p in points]
+    if any(len(p) != 3 for p in pts):
+        raise InvalidArgument("polyhedron points must each have 3 coordinates")
+    return N.Polyhedron(points=tuple(pts), faces=tuple(tuple(int(i) for i in f) for f in faces),
+                        convexity=int(convexity), repair=bool(repair))
+
+
+def _base_polygon(base: int | Sequence[Sequence[Number]], r: Number) -> tuple[tuple[float, ...], ...]:
+    if isinstance(base, (int, np.integer)):
+        if base < 3:
+            raise InvalidArgument(f"a regular polygon needs at least 3 sides, got {base}")
+        return tuple(map(tuple, circle_points(float(r), int(base))))
+    pts = np.asarray(base, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3:
+        raise InvalidArgument("a base polygon is a list of at least 3 [x, y] points")
+    return tuple(map(tuple, pts))
+
+
+def prism(base: int | Sequence[Sequence[Number]] = 6, h: Number = 1, *, r: Number = 1,
+          center: bool = False) -> N.Node:
+    """A right prism: a regular `base`-gon of circumradius `r`, or the given polygon, swept up by `h`."""
+    return N.Prism(base=_base_polygon(base, r), h=float(h), center=bool(center))
+
+
+def pyramid(base: int | Sequence[Sequence[Number]] = 4, h: Number = 1, *, r: Number = 1,
+            center: bool = False) -> N.Node:
+    """A pyramid over a regular `base`-gon of circumradius `r` (or a convex polygon), apex at height `h`."""
+    return N.Pyramid(base=_base_polygon(base, r), h=float(h), center=bool(center))
+
+
+def torus(R: Number = 2, r: Number = 1, *, fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    """A ring torus about Z: a tube of radius `r` whose centre circle has radius `R`."""
+    fn, fa, fs = _check_special(fn, fa, fs)
+    if not 0 < r < R:
+        raise InvalidArgument(f"torus needs 0 < r < R (got R={R}, r={r})")
+    return N.Torus(R=float(R), r=float(r), fn=fn, fa=fa, fs=fs)
+
+
+def wedge(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
+    """A ramp: the right triangle (0,0)-(x,0)-(0,z) in XZ swept along Y by size[1]."""
+    return N.Wedge(size=_vec(size, 3, "wedge size"), center=bool(center))
+
+
+# -- 2D primitives ----------------------------------------------------------------------
+
+
+def circle(r: Number | None = None, *, d: Number | None = None,
+           fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    fn, fa, fs = _check_special(fn, fa, fs)
+    return N.Circle(r=_radius(r, d, 1.0, "circle"), fn=fn, fa=fa, fs=fs)
+
+
+def square(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
+    return N.Square(size=_vec(size, 2, "square size"), center=bool(center))
+
+
+def polygon(points: Sequence[Sequence[Number]], paths: Sequence[Sequence[int]] | None = None, *,
+            convexity: int = 1) -> N.Node:
+    """A region from points; with `paths`, later outlines inside earlier ones are holes."""
+    pts = tuple(tuple(float(x) for x in p[:2]) for p in points)
+    frozen_paths = None if paths is None else tuple(tuple(int(i) for i in p) for p in paths)
+    return N.Polygon(points=pts, paths=frozen_paths, convexity=int(convexity))
+
+
+# -- booleans -----------------------------------------------------------------------------
+
+
+def union(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    return N.Union(children=_nodes(nodes))
+
+
+def difference(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    """The first node minus all the others."""
+    return N.Difference(children=_nodes(nodes))
+
+
+def intersection(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    return N.Intersection(children=_nodes(nodes))
+
+
+def group(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    return N.Group(children=_nodes(nodes))
+
+
+def render(*nodes: N.Node | Iterable[N.Node], convexity: int = 1) -> N.Node:
+    return N.Render(children=_nodes(nodes), convexity=int(convexity))
+
+
+# -- transforms ---------------------------------------------------------------------------
+
+
+def _matrix_node(m: np.ndarray, nodes: tuple) -> N.Node:
+    return N.MultMatrix(matrix=tuple(map(tuple, m)), children=_nodes(nodes))
+
+
+def translate(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    return _matrix_node(T.translation([float(x) for x in v]), nodes)
+
+
+def rotate(a: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node],
+           v: Sequence[Number] | None = None) -> N.Node:
+    """rotate([x, y, z]) turns about X, then Y, then Z; rotate(a, v=axis) about an axis (Z by default)."""
+    if isinstance(a, (int, float, np.number)):
+        m = T.rotation_axis(float(a), v if v is not None else (0, 0, 1))
+    else:
+        m = T.rotation_euler([float(x) for x in a])
+    return _matrix_node(m, nodes)
+
+
+def scale(v: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    factors = _vec(v, 3, "scale") if isinstance(v, (int, float, np.number)) else [float(x) for x in v]
+    return _matrix_node(T.scaling(factors), nodes)
+
+
+def mirror(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    """Reflect through the plane through the origin whose normal is `v`."""
+    return _matrix_node(T.mirroring([float(x) for x in v]), nodes)
+
+
+def multmatrix(m: Sequence[Sequence[Number]], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    """Any affine 4x4 (or 3x4) matrix, shear included."""
+    return _matrix_node(T.normalize_matrix(m), nodes)
+
+
+def color(c: str | Sequence[Number], *nodes: N.Node | Iterable[N.Node], alpha: float | None = None) -> N.Node:
+    """Colour the parts inside that have no colour of their own (name, "#rrggbb[aa]" or [r, g, b, a])."""
+    return N.Color(rgba=parse_color(c, alpha), children=_nodes(nodes))
+
+
+def resize(newsize: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node],
+           auto: bool | Sequence[bool] = False) -> N.Node:
+    """Scale to `newsize`; a 0 entry keeps that axis, or scales it in proportion where `auto`."""
+    size = _vec(newsize, 3, "resize newsize") if isinstance(newsize, (int, float)) else (
+        [float(x) for x in newsize] + [0.0] * 3)[:3]
+    flags = (bool(auto),) * 3 if isinstance(auto, bool) else tuple((list(map(bool, auto)) + [False] * 3)[:3])
+    return N.Resize(newsize=tuple(size), auto=flags, children=_nodes(nodes))
+
+
+# -- operations ---------------------------------------------------------------------------
+
+
+def hull(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    return N.Hull(children=_nodes(nodes))
+
+
+def minkowski(*nodes: N.Node | Iterable[N.Node], convexity: int = 0) -> N.Node:
+    return N.Minkowski(children=_nodes(nodes), convexity=int(convexity))
+
+
+def linear_extrude(height: Number = 100, *nodes: N.Node | Iterable[N.Node], center: bool = False,
+                   convexity: int = 1, twist: Number = 0, slices: int | None = None,
+                   scale: Number | Sequence[Number] = 1.0,
+                   fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    """Extrude 2D children up +Z by `height`, turning clockwise by `twist` degrees and scaling the top."""
+    fn, fa, fs = _check_special(fn, fa, fs)
+    if slices is not None and int(slices) < 1:
+        raise InvalidArgument(f"linear_extrude slices must be at least 1, got {slices}")
+    return N.LinearExtrude(height=float(height), center=bool(center), convexity=int(convexity),
+                           twist=float(twist), slices=None if slices is None else int(slices),
+                           scale=_vec(scale, 2, "linear_extrude scale"), fn=fn, fa=fa, fs=fs,
+                           children=_nodes(nodes))
+
+
+def rotate_extrude(*nodes: N.Node | Iterable[N.Node], angle: Number = 360, convexity: int = 2,
+                   fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    """Revolve 2D children (in the X >= 0 half-plane) about Z by `angle` degrees."""
+    fn, fa, fs = _check_special(fn, fa, fs)
+    return N.RotateExtrude(angle=float(angle), convexity=int(convexity), fn=fn, fa=fa, fs=fs,
+                           children=_nodes(nodes))
+
+
+def offset(*nodes: N.Node | Iterable[N.Node], r: Number | None = None, delta: Number | None = None,
+           chamfer: bool = False, fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    """Grow 2D children by `r` (rounded) or `delta` (sharp, or chamfered); negative values shrink."""
+    fn, fa, fs = _check_special(fn, fa, fs)
+    if r is not None and delta is not None:
+        raise InvalidArgument("offset takes r or delta, not both")
+    if r is None and delta is None:
+        delta = 1.0
+    return N.Offset(r=None if r is None else float(r), delta=None if delta is None else float(delta),
+                    chamfer=bool(chamfer), fn=fn, fa=fa, fs=fs, children=_nodes(nodes))
+
+
+def projection(*nodes: N.Node | Iterable[N.Node], cut: bool = False) -> N.Node:
+    """The 2D shadow of 3D children on XY, or their slice at z = 0 when `cut`."""
+    return N.Projection(cut=bool(cut), children=_nodes(nodes))
+
+
+# -- finished geometry ----------------------------------------------------------------------
+
+
+def geometry(value, *, source: str = "") -> N.Node:
+    """Wrap a Solid, Shape or watertight Mesh as a node that composes with the rest."""
+    from solidgen.geom.mesh import Mesh
+    from solidgen.geom.shape import Shape
+
+    if isinstance(value, Mesh):
+        value = value.to_solid()
+    dimension = 2 if isinstance(value, Shape) else 3
+    return N.Geometry(value=value, source=source, dimension=dimension)
+
+
+def load(path: str | Path) -> N.Node:
+    """A mesh file (.stl .obj .off .ply .3mf .glb .amf) as a node; it must bound a solid."""
+    from solidgen.io import load as load_mesh
+
+    return geometry(load_mesh(path).to_solid(), source=str(path))
+
+
+# -- .py model files ------------------------------------------------------------------------
+
+_shown: list[N.Node] = []
+_params: dict[str, object] = {}
+
+
+def show(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
+    """Mark nodes as the model of the .py file being run (`solidgen render model.py`)."""
+    found = _nodes(nodes)
+    _shown.extend(found)
+    return found[0] if len(found) == 1 else group(*found)
+
+
+def param(name: str, default: object) -> object:
+    """A model parameter: the value given with `-D name=value`, else `default` (converted to its type)."""
+    if name not in _params:
+        return default
+    value = _params[name]
+    if isinstance(default, bool) and isinstance(value, str):
+        return value.lower() in ("1", "true", "yes", "on")
+    if isinstance(default, (int, float)) and not isinstance(default, bool) and isinstance(value, str):
+        try:
+            return type(default)(value)
+        except ValueError:
+            return float(value)
+    return value

@@ -1,0 +1,97 @@
+"""Load what the CLI is pointed at: a .py model script or a mesh file."""
+
+from __future__ import annotations
+
+import ast
+import runpy
+import traceback
+from pathlib import Path
+
+from solidgen.errors import SolidgenError
+
+
+class ModelScriptError(SolidgenError):
+    """A .py model raised an error or defined no model; the message shows the user's own frames."""
+
+
+MESH_INPUTS = (".stl", ".obj", ".off", ".ply", ".3mf", ".glb", ".amf")
+
+
+def parse_defines(defines: list[str]) -> dict[str, object]:
+    """`-D name=value` pairs; values are Python literals where they parse, else strings."""
+    out: dict[str, object] = {}
+    for item in defines:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or not name.isidentifier():
+            raise SolidgenError(f"-D expects name=value, got {item!r}")
+        try:
+            out[name] = ast.literal_eval(text.strip())
+        except (ValueError, SyntaxError):
+            out[name] = text.strip()
+    return out
+
+
+def _user_traceback(err: BaseException, script: Path) -> str:
+    """The traceback from the script's first frame on (solidgen's frames left out)."""
+    frames = traceback.extract_tb(err.__traceback__)
+    start = next((i for i, f in enumerate(frames) if Path(f.filename).resolve() == script.resolve()), 0)
+    lines = traceback.format_list(frames[start:])
+    return "".join(lines) + "".join(traceback.format_exception_only(type(err), err))
+
+
+def run_script(path: Path, params: dict[str, object]):
+    """Run a .py model and return its model: the `model` it sets, or what it passed to show()."""
+    from solidgen import api
+    from solidgen.csg.nodes import Node
+
+    api._shown.clear()
+    api._params.clear()
+    api._params.update(params)
+    try:
+        scope = runpy.run_path(str(path), run_name="__solidgen_model__")
+    except SolidgenError:
+        raise
+    except SyntaxError as err:
+        raise ModelScriptError(
+            f"{err.filename}:{err.lineno}:{err.offset}: syntax error: {err.msg}\n"
+            f"    {(err.text or '').rstrip()}\n    {' ' * max((err.offset or 1) - 1, 0)}^") from None
+    except Exception as err:  # the user's script failed: show their frames, not ours
+        raise ModelScriptError(f"{path} raised an error:\n{_user_traceback(err, path)}") from None
+    finally:
+        api._params.clear()
+    model = scope.get("model")
+    if model is None and api._shown:
+        model = api.group(*api._shown) if len(api._shown) > 1 else api._shown[0]
+    api._shown.clear()
+    if model is None:
+        raise ModelScriptError(f"{path} defines no model: set `model = ...` or call solidgen.show(...)")
+    if isinstance(model, Node):
+        return model
+    if hasattr(model, "to_mesh"):
+        return model
+    raise ModelScriptError(f"{path}: `model` is a {type(model).__name__}, not a solidgen node or solid")
+
+
+def load_model(path: str | Path, params: dict[str, object] | None = None):
+    """A Node (for .py models and watertight meshes) or a Mesh (for open or messy mesh files)."""
+    from solidgen import io
+    from solidgen.api import geometry
+    from solidgen.errors import GeometryError
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if not path.exists():
+        raise SolidgenError(f"{path}: no such file")
+    if suffix == ".py":
+        return run_script(path, params or {})
+    if suffix == ".scad":
+        raise SolidgenError(f"{path}: the OpenSCAD language front end is not part of this build yet; "
+                            "use a .py model or a mesh file")
+    if suffix in MESH_INPUTS:
+        mesh = io.load(path)
+        try:
+            return geometry(mesh.to_solid(), source=str(path))
+        except GeometryError:
+            return mesh
+    raise SolidgenError(f"{path}: unknown model type {suffix!r}; expected .py or one of {', '.join(MESH_INPUTS)}")

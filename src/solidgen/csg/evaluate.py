@@ -1,0 +1,368 @@
+"""Evaluate a CSG tree to geometry: node -> Solid (3D) or Shape (2D), cached by structure.
+
+The walk is iterative (deep trees do not hit Python's recursion limit) and every
+node's result is cached by its structural key, so a subtree shared by several
+parents, or equal to one evaluated before, is computed once.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections import OrderedDict
+from collections.abc import Callable
+
+import numpy as np
+
+from solidgen.csg import nodes as N
+from solidgen.errors import GeometryWarning, InvalidArgument
+from solidgen.geom import ops, primitives
+from solidgen.geom.shape import Shape
+from solidgen.geom.solid import Solid
+from solidgen.geom.tessellation import get_fragments_from_r, get_helix_slices
+
+Value = Solid | Shape
+
+
+class GeometryCache:
+    """Least-recently-used results keyed by node key, bounded by entry count."""
+
+    def __init__(self, max_entries: int = 4096) -> None:
+        self.max_entries = max_entries
+        self._items: OrderedDict[bytes, Value] = OrderedDict()
+        self.hits = 0
+        self.misses = 0
+
+    def get(self, key: bytes) -> Value | None:
+        value = self._items.get(key)
+        if value is None:
+            self.misses += 1
+            return None
+        self.hits += 1
+        self._items.move_to_end(key)
+        return value
+
+    def put(self, key: bytes, value: Value) -> None:
+        self._items[key] = value
+        self._items.move_to_end(key)
+        while len(self._items) > self.max_entries:
+            self._items.popitem(last=False)
+
+    def clear(self) -> None:
+        self._items.clear()
+        self.hits = self.misses = 0
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+
+CACHE = GeometryCache()
+
+_RULES: dict[type, Callable[[N.Node, list[Value]], Value]] = {}
+
+
+def _rule(*types: type) -> Callable:
+    def register(fn: Callable) -> Callable:
+        for t in types:
+            _RULES[t] = fn
+        return fn
+    return register
+
+
+def evaluate(node: N.Node, *, cache: GeometryCache | None = None) -> Value:
+    """The geometry of `node`: a Solid for a 3D tree, a Shape for a 2D one."""
+    cache = CACHE if cache is None else cache
+    done: dict[bytes, Value] = {}
+    stack: list[tuple[N.Node, bool]] = [(node, False)]
+    while stack:
+        current, expanded = stack.pop()
+        key = current.key
+        if key in done:
+            continue
+        if not expanded:
+            hit = cache.get(key)
+            if hit is not None:
+                done[key] = hit
+                continue
+            stack.append((current, True))
+            stack.extend((child, False) for child in reversed(current.children)
+                         if child.key not in done)
+            continue
+        rule = _RULES.get(type(current))
+        if rule is None:
+            raise InvalidArgument(f"no evaluation rule for node type {type(current).__name__}")
+        value = rule(current, [done[c.key] for c in current.children])
+        done[key] = value
+        cache.put(key, value)
+    return done[node.key]
+
+
+def evaluate_solid(node: N.Node) -> Solid:
+    value = evaluate(node)
+    if isinstance(value, Shape):
+        if value.is_empty() and node.dim == 0:
+            return Solid()
+        raise InvalidArgument("this model is 2D: extrude it (linear_extrude, rotate_extrude) to get a solid")
+    return value
+
+
+def evaluate_shape(node: N.Node) -> Shape:
+    value = evaluate(node)
+    if isinstance(value, Solid):
+        if value.is_empty() and node.dim == 0:
+            return Shape()
+        raise InvalidArgument("this model is 3D: use projection() to get a 2D shape")
+    return value
+
+
+# -- helpers -------------------------------------------------------------------------------
+
+
+def _same_dim(node: N.Node, values: list[Value]) -> tuple[int, list[Value]]:
+    """The operands of the node's dimension; others are dropped with OpenSCAD's warning."""
+    dim = node.dim
+    kept = []
+    for child, value in zip(node.children, values):
+        if child.dim == 0:
+            continue
+        if child.dim != dim:
+            warnings.warn("Mixing 2D and 3D objects is not supported", GeometryWarning, stacklevel=2)
+            continue
+        kept.append(value)
+    return dim, kept
+
+
+def _empty(dim: int) -> Value:
+    return Shape() if dim == 2 else Solid()
+
+
+def _union_of(node: N.Node, values: list[Value]) -> Value:
+    dim, kept = _same_dim(node, values)
+    if not kept:
+        return _empty(dim)
+    if len(kept) == 1:
+        return kept[0]
+    return (Shape if dim == 2 else Solid).boolean(kept, "union")
+
+
+def _children_of_dim(node: N.Node, values: list[Value], want: int, what: str) -> list[Value]:
+    kept = []
+    for child, value in zip(node.children, values):
+        if child.dim == want:
+            kept.append(value)
+        elif child.dim:
+            warnings.warn(f"{what}() got a {child.dim}D child; it takes {want}D children only",
+                          GeometryWarning, stacklevel=2)
+    return kept
+
+
+# -- primitives ---------------------------------------------------------------------------
+
+
+@_rule(N.Cube)
+def _cube(node: N.Cube, _: list) -> Value:
+    return primitives.cube(node.size, center=node.center)
+
+
+@_rule(N.Sphere)
+def _sphere(node: N.Sphere, _: list) -> Value:
+    return primitives.sphere(node.r, get_fragments_from_r(node.r, node.fn, node.fs, node.fa))
+
+
+@_rule(N.Cylinder)
+def _cylinder(node: N.Cylinder, _: list) -> Value:
+    fragments = get_fragments_from_r(max(node.r1, node.r2), node.fn, node.fs, node.fa)
+    return primitives.cylinder(node.h, node.r1, node.r2, fragments, center=node.center)
+
+
+@_rule(N.Polyhedron)
+def _polyhedron(node: N.Polyhedron, _: list) -> Value:
+    return primitives.polyhedron(node.points, node.faces, repair=node.repair)
+
+
+@_rule(N.Prism)
+def _prism(node: N.Prism, _: list) -> Value:
+    return primitives.prism(np.asarray(node.base), node.h, center=node.center)
+
+
+@_rule(N.Pyramid)
+def _pyramid(node: N.Pyramid, _: list) -> Value:
+    return primitives.pyramid(np.asarray(node.base), node.h, center=node.center)
+
+
+@_rule(N.Torus)
+def _torus(node: N.Torus, _: list) -> Value:
+    major = get_fragments_from_r(node.R + node.r, node.fn, node.fs, node.fa)
+    minor = get_fragments_from_r(node.r, node.fn, node.fs, node.fa)
+    return primitives.torus(node.R, node.r, major, minor)
+
+
+@_rule(N.Wedge)
+def _wedge(node: N.Wedge, _: list) -> Value:
+    return primitives.wedge(node.size, center=node.center)
+
+
+@_rule(N.Geometry)
+def _geometry(node: N.Geometry, _: list) -> Value:
+    return node.value
+
+
+@_rule(N.Circle)
+def _circle(node: N.Circle, _: list) -> Value:
+    return primitives.circle(node.r, get_fragments_from_r(node.r, node.fn, node.fs, node.fa))
+
+
+@_rule(N.Square)
+def _square(node: N.Square, _: list) -> Value:
+    return primitives.square(node.size, center=node.center)
+
+
+@_rule(N.Polygon)
+def _polygon(node: N.Polygon, _: list) -> Value:
+    return primitives.polygon(node.points, node.paths)
+
+
+# -- booleans --------------------------------------------------------------------------------
+
+
+@_rule(N.Group, N.Union, N.Render)
+def _union(node: N.Node, values: list[Value]) -> Value:
+    return _union_of(node, values)
+
+
+@_rule(N.Difference, N.Intersection)
+def _difference(node: N.Node, values: list[Value]) -> Value:
+    dim, kept = _same_dim(node, values)
+    if not kept:
+        return _empty(dim)
+    op = "difference" if isinstance(node, N.Difference) else "intersection"
+    return (Shape if dim == 2 else Solid).boolean(kept, op)
+
+
+# -- transforms and attributes ---------------------------------------------------------------
+
+
+@_rule(N.MultMatrix)
+def _multmatrix(node: N.MultMatrix, values: list[Value]) -> Value:
+    value = _union_of(node, values)
+    m = np.asarray(node.matrix, dtype=np.float64)
+    if not np.isfinite(m).all():
+        warnings.warn("Transformation matrix contains Not-a-Number and/or Infinity - removing object.",
+                      GeometryWarning, stacklevel=2)
+        return _empty(node.dim)
+    if isinstance(value, Shape):
+        if np.linalg.det(m[:2, :2]) == 0:
+            warnings.warn("Scaling a 2D object with 0 - removing object", GeometryWarning, stacklevel=2)
+            return Shape()
+        return value.transform(m)
+    if np.linalg.det(m[:3, :3]) == 0:
+        warnings.warn("Scaling a 3D object with 0 - removing object", GeometryWarning, stacklevel=2)
+        return Solid()
+    return value.transform(m)
+
+
+@_rule(N.Color)
+def _color(node: N.Color, values: list[Value]) -> Value:
+    value = _union_of(node, values)
+    if isinstance(value, Solid) and not value.is_empty():
+        return value.color(node.rgba)
+    return value
+
+
+@_rule(N.Resize)
+def _resize(node: N.Resize, values: list[Value]) -> Value:
+    value = _union_of(node, values)
+    if value.is_empty():
+        return value
+    lo, hi = value.bounds()
+    n = len(lo)
+    factors = ops.resize_factors(hi - lo, node.newsize[:n], node.auto[:n])
+    m = np.diag(list(factors) + [1.0] * (4 - n))
+    return value.transform(m)
+
+
+# -- operations ------------------------------------------------------------------------------
+
+
+@_rule(N.Hull)
+def _hull(node: N.Hull, values: list[Value]) -> Value:
+    dim, kept = _same_dim(node, values)
+    return ops.hull_2d(kept) if dim == 2 else ops.hull(kept)
+
+
+@_rule(N.Minkowski)
+def _minkowski(node: N.Minkowski, values: list[Value]) -> Value:
+    dim, kept = _same_dim(node, values)
+    return ops.minkowski_2d(kept) if dim == 2 else ops.minkowski(kept)
+
+
+def _max_radius_sqr(shape: Shape) -> float:
+    pts = shape.polygons()
+    return max((float((p * p).sum(axis=1).max()) for p in pts), default=0.0)
+
+
+def extrude_slices(node: N.LinearExtrude, shape: Shape) -> int:
+    """Slices OpenSCAD 2021.01 uses when `slices` is not given."""
+    if node.slices is not None:
+        return node.slices
+    sx, sy = node.scale
+    if node.twist != 0:
+        r_sqr = _max_radius_sqr(shape)
+        if sx == 1.0 and sy == 1.0:
+            return get_helix_slices(r_sqr, node.height, node.twist, node.fn, node.fs, node.fa)
+        # A conical helix: arc length of the outermost vertex's path, scaled linearly.
+        r = math.sqrt(r_sqr)
+        t = np.linspace(0.0, 1.0, 257)
+        radius = r * (1.0 + (max(sx, sy) - 1.0) * t)
+        theta = np.radians(abs(node.twist)) * t
+        path = np.column_stack([radius * np.cos(theta), radius * np.sin(theta), node.height * t])
+        length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+        min_slices = max(math.ceil(abs(node.twist) / 120.0), 1)
+        if node.fn > 0:
+            return max(math.ceil(abs(node.twist) * node.fn / 360.0), min_slices)
+        return max(min(math.ceil(abs(node.twist) / node.fa), math.ceil(length / node.fs)), min_slices)
+    if sx != sy:
+        delta = max((float(np.linalg.norm(p - p * [sx, sy], axis=1).max()) for p in shape.polygons()),
+                    default=0.0)
+        if node.fn > 0:
+            return max(int(node.fn), 1)
+        return max(math.ceil(delta / node.fs), 1)
+    return 1
+
+
+@_rule(N.LinearExtrude)
+def _linear_extrude(node: N.LinearExtrude, values: list[Value]) -> Value:
+    shapes = _children_of_dim(node, values, 2, "linear_extrude")
+    shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
+    if shape.is_empty():
+        return Solid()
+    return ops.linear_extrude(shape, node.height, center=node.center, twist=node.twist,
+                              slices=extrude_slices(node, shape), scale=node.scale)
+
+
+@_rule(N.RotateExtrude)
+def _rotate_extrude(node: N.RotateExtrude, values: list[Value]) -> Value:
+    shapes = _children_of_dim(node, values, 2, "rotate_extrude")
+    shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
+    if shape.is_empty():
+        return Solid()
+    max_x = max(float(np.abs(p[:, 0]).max()) for p in shape.polygons())
+    fragments = get_fragments_from_r(max_x, node.fn, node.fs, node.fa)
+    return ops.rotate_extrude(shape, angle=node.angle, fragments=fragments)
+
+
+@_rule(N.Offset)
+def _offset(node: N.Offset, values: list[Value]) -> Value:
+    shapes = _children_of_dim(node, values, 2, "offset")
+    shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
+    if node.r is not None:
+        fragments = get_fragments_from_r(abs(node.r), node.fn, node.fs, node.fa)
+        return ops.offset(shape, r=node.r, fragments=fragments)
+    return ops.offset(shape, delta=node.delta, chamfer=node.chamfer)
+
+
+@_rule(N.Projection)
+def _projection(node: N.Projection, values: list[Value]) -> Value:
+    solids = _children_of_dim(node, values, 3, "projection")
+    solid = Solid.boolean(solids, "union") if len(solids) > 1 else (solids[0] if solids else Solid())
+    return ops.projection(solid, cut=node.cut)

@@ -1,0 +1,366 @@
+"""The CSG node types: immutable, hashable by structure, one class per OpenSCAD node.
+
+A node only records what was asked for (OpenSCAD's arguments, resolved to
+numbers); `solidgen.csg.evaluate` turns nodes into geometry and
+`solidgen.csg.dump` into OpenSCAD's .csg text. Equal subtrees have equal
+`key`s, so the evaluator computes a shared subtree once.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, fields
+from functools import cached_property
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+
+from solidgen.csg.api_mixin import NodeAPI
+
+if TYPE_CHECKING:
+    from solidgen.geom.mesh import Mesh
+    from solidgen.geom.shape import Shape
+    from solidgen.geom.solid import Solid
+
+Vec = tuple[float, ...]
+
+
+def _freeze(value: Any) -> Any:
+    """A hashable, repr-stable form of a parameter (arrays become tuples)."""
+    if isinstance(value, np.ndarray):
+        return _freeze(value.tolist())
+    if isinstance(value, (list, tuple)):
+        return tuple(_freeze(v) for v in value)
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Node(NodeAPI):
+    """Base of every CSG node. `children` are the operands of an operation."""
+
+    name: ClassVar[str] = "node"
+    children: tuple[Node, ...] = ()
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            if f.name != "children":
+                object.__setattr__(self, f.name, _freeze(getattr(self, f.name)))
+        object.__setattr__(self, "children", tuple(self.children))
+
+    def params(self) -> dict[str, Any]:
+        """The node's own arguments, in declaration order (children excluded)."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "children"}
+
+    def _key_material(self) -> bytes:
+        return repr(self.params()).encode()
+
+    @cached_property
+    def key(self) -> bytes:
+        """Structural digest: equal for equal subtrees, whoever built them."""
+        h = hashlib.blake2b(digest_size=20)
+        h.update(self.name.encode())
+        h.update(self._key_material())
+        for child in self.children:
+            h.update(child.key)
+        return h.digest()
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Node) and self.key == other.key
+
+    @property
+    def dim(self) -> int:
+        """2 or 3; 0 for an empty group."""
+        for child in self.children:
+            if child.dim:
+                return child.dim
+        return 0
+
+
+# -- 3D primitives ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Cube(Node):
+    name: ClassVar[str] = "cube"
+    size: Vec = (1.0, 1.0, 1.0)
+    center: bool = False
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Sphere(Node):
+    name: ClassVar[str] = "sphere"
+    r: float = 1.0
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Cylinder(Node):
+    name: ClassVar[str] = "cylinder"
+    h: float = 1.0
+    r1: float = 1.0
+    r2: float = 1.0
+    center: bool = False
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Polyhedron(Node):
+    name: ClassVar[str] = "polyhedron"
+    points: tuple[Vec, ...] = ()
+    faces: tuple[tuple[int, ...], ...] = ()
+    convexity: int = 1
+    repair: bool = False
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Prism(Node):
+    """A right prism over a polygon (a regular n-gon when built from `n`)."""
+
+    name: ClassVar[str] = "prism"
+    base: tuple[Vec, ...] = ()
+    h: float = 1.0
+    center: bool = False
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Pyramid(Node):
+    name: ClassVar[str] = "pyramid"
+    base: tuple[Vec, ...] = ()
+    h: float = 1.0
+    center: bool = False
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Torus(Node):
+    name: ClassVar[str] = "torus"
+    R: float = 2.0
+    r: float = 1.0
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Wedge(Node):
+    name: ClassVar[str] = "wedge"
+    size: Vec = (1.0, 1.0, 1.0)
+    center: bool = False
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Geometry(Node):
+    """A leaf holding finished geometry (an imported file, a generator's output).
+
+    `source` names it in the .csg dump (a file name, or a description).
+    """
+
+    name: ClassVar[str] = "import"
+    value: Any = None
+    source: str = ""
+    dimension: int = 3
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "children", ())
+
+    def _key_material(self) -> bytes:
+        return _geometry_digest(self.value) + self.source.encode()
+
+    def params(self) -> dict[str, Any]:
+        return {"file": self.source}
+
+    @property
+    def dim(self) -> int:
+        return self.dimension
+
+
+def _geometry_digest(value: Solid | Shape | Mesh) -> bytes:
+    """Content digest of finished geometry, so equal imports share a cache entry."""
+    h = hashlib.blake2b(digest_size=20)
+    if hasattr(value, "manifold"):
+        mesh = value.manifold.to_mesh64()
+        h.update(np.asarray(mesh.vert_properties).tobytes())
+        h.update(np.asarray(mesh.tri_verts).tobytes())
+        h.update(repr(sorted(value.colors.items())).encode())
+    elif hasattr(value, "section"):
+        for p in value.polygons():
+            h.update(p.tobytes())
+    else:
+        h.update(value.vertices.tobytes())
+        h.update(value.faces.tobytes())
+    return h.digest()
+
+
+# -- 2D primitives ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Circle(Node):
+    name: ClassVar[str] = "circle"
+    r: float = 1.0
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    dim = 2
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Square(Node):
+    name: ClassVar[str] = "square"
+    size: Vec = (1.0, 1.0)
+    center: bool = False
+    dim = 2
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Polygon(Node):
+    name: ClassVar[str] = "polygon"
+    points: tuple[Vec, ...] = ()
+    paths: tuple[tuple[int, ...], ...] | None = None
+    convexity: int = 1
+    dim = 2
+
+
+# -- booleans and groups ----------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Group(Node):
+    """OpenSCAD's group(): its children unioned; what a module call or a file makes."""
+
+    name: ClassVar[str] = "group"
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Union(Node):
+    name: ClassVar[str] = "union"
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Difference(Node):
+    name: ClassVar[str] = "difference"
+
+    @property
+    def dim(self) -> int:
+        return self.children[0].dim if self.children else 0
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Intersection(Node):
+    name: ClassVar[str] = "intersection"
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Render(Node):
+    """OpenSCAD's render(): evaluate the children to geometry (here always so)."""
+
+    name: ClassVar[str] = "render"
+    convexity: int = 1
+
+
+# -- transforms and attributes ------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class MultMatrix(Node):
+    """Every transform: translate, rotate, scale, mirror and multmatrix become one 4x4."""
+
+    name: ClassVar[str] = "multmatrix"
+    matrix: tuple[Vec, ...] = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0),
+                               (0.0, 0.0, 1.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Color(Node):
+    name: ClassVar[str] = "color"
+    rgba: Vec = (1.0, 1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Resize(Node):
+    name: ClassVar[str] = "resize"
+    newsize: Vec = (0.0, 0.0, 0.0)
+    auto: tuple[bool, ...] = (False, False, False)
+    convexity: int = 0
+
+
+# -- operations ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Hull(Node):
+    name: ClassVar[str] = "hull"
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Minkowski(Node):
+    name: ClassVar[str] = "minkowski"
+    convexity: int = 0
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class LinearExtrude(Node):
+    name: ClassVar[str] = "linear_extrude"
+    height: float = 100.0
+    center: bool = False
+    convexity: int = 1
+    twist: float = 0.0
+    slices: int | None = None
+    scale: Vec = (1.0, 1.0)
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class RotateExtrude(Node):
+    name: ClassVar[str] = "rotate_extrude"
+    angle: float = 360.0
+    convexity: int = 2
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    dim = 3
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Offset(Node):
+    """offset(r=) rounds corners; offset(delta=) keeps them sharp, or chamfers them."""
+
+    name: ClassVar[str] = "offset"
+    r: float | None = None
+    delta: float | None = None
+    chamfer: bool = False
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    dim = 2
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Projection(Node):
+    name: ClassVar[str] = "projection"
+    cut: bool = False
+    convexity: int = 0
+    dim = 2
+
+
+PRIMITIVES_3D = (Cube, Sphere, Cylinder, Polyhedron, Prism, Pyramid, Torus, Wedge)
+PRIMITIVES_2D = (Circle, Square, Polygon)

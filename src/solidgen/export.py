@@ -1,0 +1,37 @@
+"""Save anything solidgen makes: the suffix picks a mesh or 2D format, .csg text or a .png picture."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from solidgen.errors import InvalidArgument
+
+
+def save(obj: Any, path: str | Path, **options: Any) -> None:
+    """Write a node, Solid, Shape or Mesh to `path`, atomically.
+
+    Raises:
+        InvalidArgument: for an unknown suffix, or a .csg dump of something that is not a node.
+    """
+    from solidgen.csg.nodes import Node
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".csg":
+        if not isinstance(obj, Node):
+            raise InvalidArgument(".csg holds a CSG tree; save a node (not evaluated geometry) to it")
+        from solidgen.csg.dump import dump
+        from solidgen.io.atomic import atomic_write
+
+        atomic_write(path, dump(obj))
+        return
+    geometry = obj.evaluate() if isinstance(obj, Node) else obj
+    if suffix == ".png":
+        from solidgen.render import save_png
+
+        save_png(geometry, path, **options)
+        return
+    from solidgen import io
+
+    io.save(geometry, path, **options)

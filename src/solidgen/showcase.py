@@ -1,0 +1,95 @@
+"""Small real models that show what solidgen does; `solidgen demo` writes them with pictures."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from solidgen import api as sg
+from solidgen.csg.nodes import Node
+
+
+def csg_classic() -> Node:
+    """The textbook CSG tree: (cube & sphere) minus three crossing cylinders."""
+    body = sg.cube(2, center=True).color("red") & sg.sphere(1.35, fn=96).color("steelblue")
+    drill = sg.cylinder(h=3, r=0.6, center=True, fn=64).color("limegreen")
+    return body - sg.union(drill, drill.rotate([90, 0, 0]), drill.rotate([0, 90, 0]))
+
+
+def bracket() -> Node:
+    """An angle bracket: a plate with bolt holes, an upright and a hull gusset."""
+    plate = sg.cube([60, 30, 5])
+    upright = sg.cube([5, 30, 40])
+    gusset = sg.hull(sg.cube([5, 4, 35]).translate([0, 13, 5]), sg.cube([35, 4, 1]).translate([0, 13, 5]))
+    holes = sg.union(*[sg.cylinder(h=12, r=3, fn=48).translate([x, y, -1]) for x in (20, 45) for y in (8, 22)])
+    slot = sg.hull(*[sg.rotate([0, 90, 0], sg.cylinder(h=12, r=3, fn=48).translate([-z, 15, -1]))
+                     for z in (18, 30)])
+    return (plate | upright | gusset) - holes - slot
+
+
+def twisted_vase() -> Node:
+    """A rounded star extruded with twist and a flared top, hollowed out."""
+    star = [(np.cos(np.radians(a)) * (20 if i % 2 == 0 else 13), np.sin(np.radians(a)) * (20 if i % 2 == 0 else 13))
+            for i, a in enumerate(range(0, 360, 30))]
+    outline = sg.offset(sg.polygon(star), r=3, fn=24)
+    outer = sg.linear_extrude(80, outline, twist=120, slices=120, scale=1.4)
+    inner = sg.linear_extrude(80, sg.offset(outline, delta=-3), twist=120, slices=120, scale=1.4)
+    return (outer - inner.translate([0, 0, 3])).color("#3a7bd5")
+
+
+def goblet() -> Node:
+    """A goblet turned on a lathe: rotate_extrude of a profile."""
+    profile = [(0, 0), (22, 0), (22, 2), (4, 5), (3, 40), (5, 45), (26, 62), (30, 90), (28, 90), (24, 64),
+               (4, 48), (0, 48)]
+    return sg.rotate_extrude(sg.polygon(profile), fn=96).color("gold")
+
+
+def menger(depth: int = 3) -> Node:
+    """The Menger sponge: a cube minus the cross of square tunnels at every level."""
+    size = 3.0 ** depth
+    bars = []
+    for level in range(depth):
+        hole = 3.0 ** (depth - level - 1)
+        cells = 3 ** level
+        step = size / cells
+        for i in range(cells):
+            for j in range(cells):
+                a, b = i * step + hole, j * step + hole
+                bars.append(sg.cube([size + 2, hole, hole]).translate([-1, a, b]))
+                bars.append(sg.cube([hole, size + 2, hole]).translate([a, -1, b]))
+                bars.append(sg.cube([hole, hole, size + 2]).translate([a, b, -1]))
+    return sg.difference(sg.cube(size), *bars).color("orange")
+
+
+def rounded_prism() -> Node:
+    """Minkowski sum of a non-convex (L-shaped) prism with a sphere: rounded everywhere."""
+    ell = sg.linear_extrude(6, sg.polygon([(0, 0), (30, 0), (30, 10), (10, 10), (10, 30), (0, 30)]))
+    return sg.minkowski(ell, sg.sphere(2, fn=24)).color("mediumpurple")
+
+
+def lecture_primitives() -> Node:
+    """The primitives OpenSCAD lacks: torus, hexagonal prism, pyramid and wedge."""
+    return sg.union(
+        sg.torus(8, 3, fn=48).translate([0, 0, 3]).color("tomato"),
+        sg.prism(6, 12, r=6).translate([22, 0, 0]).color("seagreen"),
+        sg.pyramid(4, 14, r=8).translate([42, 0, 0]).color("goldenrod"),
+        sg.wedge([12, 12, 12]).translate([56, -6, 0]).color("slateblue"),
+    )
+
+
+def sphere_grid(n: int = 8, fn: int = 32) -> Node:
+    """An n x n grid of overlapping spheres, unioned (a boolean-heavy benchmark model)."""
+    return sg.union(*[sg.sphere(6, fn=fn).translate([i * 10, j * 10, 0]) for i in range(n) for j in range(n)])
+
+
+SHOWCASE: dict[str, Callable[[], Node]] = {
+    "csg_classic": csg_classic,
+    "bracket": bracket,
+    "twisted_vase": twisted_vase,
+    "goblet": goblet,
+    "menger_sponge": menger,
+    "rounded_prism": rounded_prism,
+    "lecture_primitives": lecture_primitives,
+    "sphere_grid": sphere_grid,
+}
