@@ -9,8 +9,7 @@ numbers); `solidgen.csg.evaluate` turns nodes into geometry and
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, fields
-from functools import cached_property
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
@@ -41,30 +40,35 @@ class Node(NodeAPI):
     """Base of every CSG node. `children` are the operands of an operation."""
 
     name: ClassVar[str] = "node"
+    fixed_dim: ClassVar[int | None] = None
     children: tuple[Node, ...] = ()
+    key: bytes = field(init=False, repr=False, compare=False, default=b"")
+    dim: int = field(init=False, repr=False, compare=False, default=0)
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            if f.name != "children":
+            if f.name not in ("children", "key", "dim"):
                 object.__setattr__(self, f.name, _freeze(getattr(self, f.name)))
         object.__setattr__(self, "children", tuple(self.children))
+        self._set_key()
+        dim = self.fixed_dim if self.fixed_dim is not None else self._children_dim()
+        object.__setattr__(self, "dim", dim)
 
     def params(self) -> dict[str, Any]:
         """The node's own arguments, in declaration order (children excluded)."""
-        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "children"}
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name not in ("children", "key", "dim")}
 
     def _key_material(self) -> bytes:
         return repr(self.params()).encode()
 
-    @cached_property
-    def key(self) -> bytes:
-        """Structural digest: equal for equal subtrees, whoever built them."""
+    def _set_key(self) -> None:
+        # Computed once at construction from the children's keys: no recursion on deep trees.
         h = hashlib.blake2b(digest_size=20)
         h.update(self.name.encode())
         h.update(self._key_material())
         for child in self.children:
             h.update(child.key)
-        return h.digest()
+        object.__setattr__(self, "key", h.digest())
 
     def __hash__(self) -> int:
         return hash(self.key)
@@ -72,13 +76,9 @@ class Node(NodeAPI):
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Node) and self.key == other.key
 
-    @property
-    def dim(self) -> int:
-        """2 or 3; 0 for an empty group."""
-        for child in self.children:
-            if child.dim:
-                return child.dim
-        return 0
+    def _children_dim(self) -> int:
+        """2 or 3 from the first child that has a dimension; 0 for an empty group."""
+        return next((c.dim for c in self.children if c.dim), 0)
 
 
 # -- 3D primitives ----------------------------------------------------------------------
@@ -89,7 +89,7 @@ class Cube(Node):
     name: ClassVar[str] = "cube"
     size: Vec = (1.0, 1.0, 1.0)
     center: bool = False
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -99,7 +99,7 @@ class Sphere(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -112,7 +112,7 @@ class Cylinder(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -122,7 +122,7 @@ class Polyhedron(Node):
     faces: tuple[tuple[int, ...], ...] = ()
     convexity: int = 1
     repair: bool = False
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -133,7 +133,7 @@ class Prism(Node):
     base: tuple[Vec, ...] = ()
     h: float = 1.0
     center: bool = False
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -142,7 +142,7 @@ class Pyramid(Node):
     base: tuple[Vec, ...] = ()
     h: float = 1.0
     center: bool = False
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -153,7 +153,7 @@ class Torus(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -161,7 +161,7 @@ class Wedge(Node):
     name: ClassVar[str] = "wedge"
     size: Vec = (1.0, 1.0, 1.0)
     center: bool = False
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -178,6 +178,8 @@ class Geometry(Node):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "children", ())
+        self._set_key()
+        object.__setattr__(self, "dim", self.dimension)
 
     def _key_material(self) -> bytes:
         return _geometry_digest(self.value) + self.source.encode()
@@ -185,9 +187,6 @@ class Geometry(Node):
     def params(self) -> dict[str, Any]:
         return {"file": self.source}
 
-    @property
-    def dim(self) -> int:
-        return self.dimension
 
 
 def _geometry_digest(value: Solid | Shape | Mesh) -> bytes:
@@ -217,7 +216,7 @@ class Circle(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
-    dim = 2
+    fixed_dim = 2
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -225,7 +224,7 @@ class Square(Node):
     name: ClassVar[str] = "square"
     size: Vec = (1.0, 1.0)
     center: bool = False
-    dim = 2
+    fixed_dim = 2
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -234,7 +233,7 @@ class Polygon(Node):
     points: tuple[Vec, ...] = ()
     paths: tuple[tuple[int, ...], ...] | None = None
     convexity: int = 1
-    dim = 2
+    fixed_dim = 2
 
 
 # -- booleans and groups ----------------------------------------------------------------
@@ -256,8 +255,7 @@ class Union(Node):
 class Difference(Node):
     name: ClassVar[str] = "difference"
 
-    @property
-    def dim(self) -> int:
+    def _children_dim(self) -> int:
         return self.children[0].dim if self.children else 0
 
 
@@ -326,7 +324,7 @@ class LinearExtrude(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -337,7 +335,7 @@ class RotateExtrude(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
-    dim = 3
+    fixed_dim = 3
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -351,7 +349,7 @@ class Offset(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
-    dim = 2
+    fixed_dim = 2
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -359,7 +357,7 @@ class Projection(Node):
     name: ClassVar[str] = "projection"
     cut: bool = False
     convexity: int = 0
-    dim = 2
+    fixed_dim = 2
 
 
 PRIMITIVES_3D = (Cube, Sphere, Cylinder, Polyhedron, Prism, Pyramid, Torus, Wedge)

@@ -88,8 +88,10 @@ class Mesh:
         """(min corner, max corner) of the vertices that faces use."""
         if self.is_empty():
             return np.zeros(3), np.zeros(3)
-        used = self.vertices[np.unique(self.faces)]
-        return used.min(axis=0), used.max(axis=0)
+        used = np.zeros(len(self.vertices), dtype=bool)
+        used[self.faces.reshape(-1)] = True
+        v = self.vertices[used]
+        return v.min(axis=0), v.max(axis=0)
 
     # -- topology -----------------------------------------------------------------
 

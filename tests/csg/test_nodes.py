@@ -1,0 +1,66 @@
+"""Node identity: structural keys, immutability and composition."""
+
+import dataclasses
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import solidgen as sg
+from solidgen.csg import nodes as N
+
+
+def test_equal_trees_have_equal_keys():
+    a = sg.cube(2) - sg.sphere(1).translate([1, 1, 1])
+    b = sg.difference(sg.cube([2, 2, 2]), sg.translate([1, 1, 1], sg.sphere(r=1)))
+    assert a.key == b.key and a == b and hash(a) == hash(b)
+    assert a != sg.cube(2) - sg.sphere(1.0001).translate([1, 1, 1])
+
+
+def test_nodes_are_immutable():
+    c = sg.cube(1)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        c.size = (2, 2, 2)
+
+
+def test_operators_build_booleans():
+    a, b = sg.cube(1), sg.sphere(1)
+    assert isinstance(a | b, N.Union)
+    assert isinstance(a - b, N.Difference)
+    assert isinstance(a & b, N.Intersection)
+    assert (a | b).children == (a, b)
+
+
+def test_functional_and_chained_forms_agree():
+    s = sg.sphere(2)
+    assert s.translate([1, 2, 3]) == sg.translate([1, 2, 3], s)
+    assert s.rotate([10, 20, 30]) == sg.rotate([10, 20, 30], s)
+    assert s.scale(2) == sg.scale([2, 2, 2], s)
+    assert s.color("red") == sg.color([1, 0, 0], s)
+    assert sg.union([s, sg.cube(1)]) == sg.union(s, sg.cube(1))
+
+
+def test_dimension():
+    assert sg.cube(1).dim == 3 and sg.circle(1).dim == 2
+    assert sg.circle(1).linear_extrude(2).dim == 3
+    assert sg.sphere(1).projection().dim == 2
+    assert sg.group().dim == 0
+
+
+def test_argument_validation():
+    with pytest.raises(sg.InvalidArgument):
+        sg.cube([1, 2])
+    with pytest.raises(sg.InvalidArgument):
+        sg.cylinder(h=-1, r=1)
+    with pytest.raises(sg.InvalidArgument):
+        sg.sphere(1, fa=0)
+    with pytest.raises(sg.InvalidArgument):
+        sg.union(sg.cube(1), 3)
+    with pytest.raises(sg.InvalidArgument, match="Unable to parse color"):
+        sg.color("no-such-colour", sg.cube(1))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(-100, 100, allow_nan=False), min_size=3, max_size=3))
+def test_keys_are_structural(v):
+    assert sg.cube(1).translate(v).key == sg.cube(1).translate(list(v)).key
