@@ -16,8 +16,13 @@ def save(obj: Any, path: str | Path, **options: Any) -> None:
     """
     from solidgen.csg.nodes import Node
 
+    from solidgen import io
+
     path = Path(path)
     suffix = path.suffix.lower()
+    known = (*io.MESH_SUFFIXES, *io.SHAPE_SUFFIXES, ".png", ".csg")
+    if suffix not in known:
+        raise InvalidArgument(f"cannot save {path.name}: unknown suffix {suffix!r}; supported: {', '.join(known)}")
     if suffix == ".csg":
         if not isinstance(obj, Node):
             raise InvalidArgument(".csg holds a CSG tree; save a node (not evaluated geometry) to it")
@@ -32,6 +37,4 @@ def save(obj: Any, path: str | Path, **options: Any) -> None:
 
         save_png(geometry, path, **options)
         return
-    from solidgen import io
-
     io.save(geometry, path, **options)

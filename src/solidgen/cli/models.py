@@ -40,6 +40,13 @@ def _user_traceback(err: BaseException, script: Path) -> str:
     return "".join(lines) + "".join(traceback.format_exception_only(type(err), err))
 
 
+def _script_line(err: BaseException, script: Path) -> str | None:
+    """`file:line` of the script's innermost frame in the traceback, if the script is in it."""
+    frames = [f for f in traceback.extract_tb(err.__traceback__)
+              if Path(f.filename).resolve() == script.resolve()]
+    return f"{script}:{frames[-1].lineno}" if frames else None
+
+
 def run_script(path: Path, params: dict[str, object]):
     """Run a .py model and return its model: the `model` it sets, or what it passed to show()."""
     from solidgen import api
@@ -50,8 +57,11 @@ def run_script(path: Path, params: dict[str, object]):
     api._params.update(params)
     try:
         scope = runpy.run_path(str(path), run_name="__solidgen_model__")
-    except SolidgenError:
-        raise
+    except SolidgenError as err:
+        where = _script_line(err, path)
+        if where is None:
+            raise
+        raise ModelScriptError(f"{where}: {err}") from None
     except SyntaxError as err:
         raise ModelScriptError(
             f"{err.filename}:{err.lineno}:{err.offset}: syntax error: {err.msg}\n"
