@@ -11,7 +11,7 @@ Build models with OpenSCAD's primitives and operations, combine them with
 from solidgen.api import (
     circle, color, cone, cube, cuboid, cylinder, difference, geometry, group, hull, intersection,
     linear_extrude, load, minkowski, mirror, multmatrix, offset, param, polygon, polyhedron,
-    prism, projection, pyramid, render, resize, rotate, rotate_extrude, scale, show, sphere,
+    prism, projection, pyramid, resize, rotate, rotate_extrude, scale, show, sphere,
     square, torus, translate, union, wedge,
 )
 from solidgen.csg.nodes import Node
@@ -29,7 +29,7 @@ __all__ = [
     "MissingDependency", "Node", "Shape", "Solid", "SolidgenError", "circle", "color", "cone",
     "cube", "cuboid", "cylinder", "difference", "geometry", "group", "hull", "intersection",
     "linear_extrude", "load", "minkowski", "mirror", "multmatrix", "offset", "param", "polygon",
-    "polyhedron", "prism", "projection", "pyramid", "render", "resize", "rotate",
+    "polyhedron", "prism", "projection", "pyramid", "resize", "rotate",
     "rotate_extrude", "save", "scale", "show", "sphere", "square", "torus", "translate", "union",
     "wedge",
 ]

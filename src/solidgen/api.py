@@ -6,6 +6,7 @@ in Python; the special variables are the keywords `fn`, `fa`, `fs`.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -13,7 +14,7 @@ import numpy as np
 
 from solidgen.colors import parse_color
 from solidgen.csg import nodes as N
-from solidgen.errors import InvalidArgument
+from solidgen.errors import GeometryWarning, InvalidArgument
 from solidgen.geom import transforms as T
 from solidgen.geom.tessellation import circle_points
 
@@ -38,7 +39,24 @@ def _radius(r: Number | None, d: Number | None, default: float, what: str) -> fl
     return default
 
 
+# OpenSCAD's F_MINIMUM: a primitive's $fa and $fs are clamped up to it, with a warning.
+_F_MINIMUM = 0.01
+
+
+def _primitive_special(fn: Number, fa: Number, fs: Number) -> tuple[float, float, float]:
+    """$fn/$fa/$fs of a primitive, with $fa and $fs clamped as OpenSCAD clamps them."""
+    fa, fs = float(fa), float(fs)
+    if fs < _F_MINIMUM:
+        warnings.warn(f"$fs too small - clamping to {_F_MINIMUM:f}", GeometryWarning, stacklevel=3)
+        fs = _F_MINIMUM
+    if fa < _F_MINIMUM:
+        warnings.warn(f"$fa too small - clamping to {_F_MINIMUM:f}", GeometryWarning, stacklevel=3)
+        fa = _F_MINIMUM
+    return float(fn), fa, fs
+
+
 def _check_special(fn: Number, fa: Number, fs: Number) -> tuple[float, float, float]:
+    """$fn/$fa/$fs of an operation (OpenSCAD does not clamp these), which must be positive."""
     if fa <= 0 or fs <= 0:
         raise InvalidArgument(f"fa and fs must be positive (got fa={fa}, fs={fs})")
     return float(fn), float(fa), float(fs)
@@ -73,7 +91,7 @@ def cuboid(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
 def sphere(r: Number | None = None, *, d: Number | None = None,
            fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     """A sphere tessellated exactly as OpenSCAD's (rings, no poles)."""
-    fn, fa, fs = _check_special(fn, fa, fs)
+    fn, fa, fs = _primitive_special(fn, fa, fs)
     return N.Sphere(r=_radius(r, d, 1.0, "sphere"), fn=fn, fa=fa, fs=fs)
 
 
@@ -86,7 +104,7 @@ def cylinder(h: Number = 1, r1: Number | None = None, r2: Number | None = None,
     Raises:
         InvalidArgument: if `h` or a radius is negative.
     """
-    fn, fa, fs = _check_special(fn, fa, fs)
+    fn, fa, fs = _primitive_special(fn, fa, fs)
     base = _radius(r, d, 1.0, "cylinder")
     bottom = _radius(r1, d1, base, "cylinder")
     top = _radius(r2, d2, base, "cylinder")
@@ -142,7 +160,7 @@ def pyramid(base: int | Sequence[Sequence[Number]] = 4, h: Number = 1, *, r: Num
 
 def torus(R: Number = 2, r: Number = 1, *, fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     """A ring torus about Z: a tube of radius `r` whose centre circle has radius `R`."""
-    fn, fa, fs = _check_special(fn, fa, fs)
+    fn, fa, fs = _primitive_special(fn, fa, fs)
     if not 0 < r < R:
         raise InvalidArgument(f"torus needs 0 < r < R (got R={R}, r={r})")
     return N.Torus(R=float(R), r=float(r), fn=fn, fa=fa, fs=fs)
@@ -158,7 +176,7 @@ def wedge(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
 
 def circle(r: Number | None = None, *, d: Number | None = None,
            fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
-    fn, fa, fs = _check_special(fn, fa, fs)
+    fn, fa, fs = _primitive_special(fn, fa, fs)
     return N.Circle(r=_radius(r, d, 1.0, "circle"), fn=fn, fa=fa, fs=fs)
 
 
@@ -288,7 +306,7 @@ def offset(*nodes: N.Node | Iterable[N.Node], r: Number | None = None, delta: Nu
     if r is not None and delta is not None:
         raise InvalidArgument("offset takes r or delta, not both")
     if r is None and delta is None:
-        delta = 1.0
+        r = 1.0  # OpenSCAD's bare offset() is offset(r = 1)
     return N.Offset(r=None if r is None else float(r), delta=None if delta is None else float(delta),
                     chamfer=bool(chamfer), fn=fn, fa=fa, fs=fs, children=_nodes(nodes))
 

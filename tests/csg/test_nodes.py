@@ -53,11 +53,23 @@ def test_argument_validation():
     with pytest.raises(sg.InvalidArgument):
         sg.cylinder(h=-1, r=1)
     with pytest.raises(sg.InvalidArgument):
-        sg.sphere(1, fa=0)
+        sg.linear_extrude(1, sg.square(1), fs=0)
     with pytest.raises(sg.InvalidArgument):
         sg.union(sg.cube(1), 3)
     with pytest.raises(sg.InvalidArgument, match="Unable to parse color"):
         sg.color("no-such-colour", sg.cube(1))
+
+
+def test_tiny_fa_fs_are_clamped_with_openscads_warning():
+    with pytest.warns(sg.GeometryWarning, match=r"\$fs too small - clamping to 0.010000"):
+        s = sg.sphere(1, fs=0)
+    assert s.fs == 0.01
+    with pytest.warns(sg.GeometryWarning, match=r"\$fa too small - clamping to 0.010000"):
+        assert sg.circle(1, fa=-1).fa == 0.01
+
+
+def test_bare_offset_is_r_1_as_in_openscad():
+    assert sg.offset(sg.square(1)).r == 1.0
 
 
 @settings(max_examples=40, deadline=None)

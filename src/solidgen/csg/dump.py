@@ -1,41 +1,98 @@
 """The CSG tree as OpenSCAD's .csg text (what `openscad -o x.csg` writes).
 
-Numbers print as C++ streams print doubles (6 significant digits), node by
-node in OpenSCAD 2021.01's argument order. solidgen's own primitives
-(prism, pyramid, torus, wedge) and finished geometry are written as the
-OpenSCAD nodes that make the same geometry, so the dump stays valid OpenSCAD.
+Numbers print as OpenSCAD 2021.01 prints them (see `number`), node by node
+in its argument order. solidgen's own primitives (prism, pyramid, torus,
+wedge) and finished geometry are written as the OpenSCAD nodes that make the
+same geometry, so the dump stays valid OpenSCAD.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
+from decimal import ROUND_HALF_UP, Context, Decimal
 from typing import Any
 
 import numpy as np
 
 from solidgen.csg import nodes as N
+from solidgen.geom.ops import revolve_angle
 
 
-def fmt(value: Any) -> str:
-    """One value in OpenSCAD's dump notation."""
+_SIX_DIGITS = Context(prec=6, rounding=ROUND_HALF_UP)
+
+# OpenSCAD clamps a primitive's $fa and $fs to this ("$fs too small - clamping to 0.010000").
+F_MINIMUM = 0.01
+
+
+def number(x: float) -> str:
+    """A number as an OpenSCAD 2021.01 *value* prints (double-conversion's ToPrecision(6)).
+
+    Six significant digits, exact ties rounded away from zero (1234565 -> 1.23457e+6);
+    positional notation for decimal exponents -5..5, else d.ddddde+N with no
+    padding; trailing zeros dropped; -0 prints as 0; inf, -inf and nan. The
+    dump writes polygon and polyhedron points and multmatrix this way.
+    """
+    x = float(x)
+    if math.isnan(x):
+        return "nan"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    if x == 0:
+        return "0"
+    d = _SIX_DIGITS.plus(Decimal(x))  # exact binary value, correctly rounded to 6 digits
+    exponent = d.adjusted()
+    sign, digits, _ = d.as_tuple()
+    mantissa = "".join(map(str, digits)).rstrip("0") or "0"
+    prefix = "-" if sign else ""
+    if exponent < -5 or exponent >= 6:
+        head, tail = mantissa[0], mantissa[1:]
+        return f"{prefix}{head}{'.' + tail if tail else ''}e{'+' if exponent > 0 else '-'}{abs(exponent)}"
+    if exponent < 0:
+        return f"{prefix}0.{'0' * (-exponent - 1)}{mantissa}"
+    whole, frac = mantissa[:exponent + 1], mantissa[exponent + 1:]
+    return f"{prefix}{whole.ljust(exponent + 1, '0')}{'.' + frac if frac else ''}"
+
+
+def stream_number(x: float) -> str:
+    """A number as a C++ ostream prints a double (printf's %g: 1e-07, 1.23456e+06, -0).
+
+    The other nodes' arguments (sizes, radii, $fn/$fa/$fs, heights, colours,
+    resize) are streamed this way in OpenSCAD 2021.01, not as values.
+    """
+    return f"{float(x):g}"
+
+
+def _format(value: Any, num) -> str:
     if value is None:
         return "undef"
     if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        return f"{float(value):g}"
+    if isinstance(value, (int, np.integer, float, np.floating)):
+        # OpenSCAD's numbers are all doubles, so integers print by the same rule.
+        return num(value)
     if isinstance(value, str):
         escaped = value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
         return f'"{escaped}"'
     if isinstance(value, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(fmt(v) for v in value) + "]"
+        return "[" + ", ".join(_format(v, num) for v in value) + "]"
     raise TypeError(f"cannot write {type(value).__name__} in a .csg dump")
 
 
-def _special(node: Any) -> str:
-    return f"$fn = {fmt(node.fn)}, $fa = {fmt(node.fa)}, $fs = {fmt(node.fs)}"
+def fmt(value: Any) -> str:
+    """A node argument as OpenSCAD streams it (numbers as %g)."""
+    return _format(value, stream_number)
+
+
+def fmt_value(value: Any) -> str:
+    """A node argument OpenSCAD writes as a value (numbers as `number` does)."""
+    return _format(value, number)
+
+
+def _special(node: Any, *, clamped: bool = False) -> str:
+    """$fn, $fa, $fs; a primitive's $fa and $fs as OpenSCAD clamps them (extrusions keep theirs)."""
+    fa, fs = (max(node.fa, F_MINIMUM), max(node.fs, F_MINIMUM)) if clamped else (node.fa, node.fs)
+    return f"$fn = {fmt(node.fn)}, $fa = {fmt(fa)}, $fs = {fmt(fs)}"
 
 
 def _args(node: N.Node) -> str:
@@ -43,18 +100,21 @@ def _args(node: N.Node) -> str:
     if isinstance(node, N.Cube | N.Square):
         return f"size = {fmt(node.size)}, center = {fmt(node.center)}"
     if isinstance(node, N.Sphere | N.Circle):
-        return f"{_special(node)}, r = {fmt(node.r)}"
+        return f"{_special(node, clamped=True)}, r = {fmt(node.r)}"
     if isinstance(node, N.Cylinder):
-        return (f"{_special(node)}, h = {fmt(node.h)}, r1 = {fmt(node.r1)}, r2 = {fmt(node.r2)}, "
+        return (f"{_special(node, clamped=True)}, h = {fmt(node.h)}, r1 = {fmt(node.r1)}, r2 = {fmt(node.r2)}, "
                 f"center = {fmt(node.center)}")
     if isinstance(node, N.Polyhedron):
-        return f"points = {fmt(node.points)}, faces = {fmt(node.faces)}, convexity = {node.convexity}"
+        return (f"points = {fmt_value(node.points)}, faces = {fmt_value(node.faces)}, "
+                f"convexity = {node.convexity}")
     if isinstance(node, N.Polygon):
-        return f"points = {fmt(node.points)}, paths = {fmt(node.paths)}, convexity = {node.convexity}"
+        return (f"points = {fmt_value(node.points)}, paths = {fmt_value(node.paths)}, "
+                f"convexity = {node.convexity}")
     if isinstance(node, N.MultMatrix):
-        return fmt(node.matrix)
+        return fmt_value(node.matrix)
     if isinstance(node, N.Color):
-        return fmt(node.rgba)
+        # OpenSCAD keeps a colour in single precision (Color4f).
+        return fmt([float(np.float32(c)) for c in node.rgba])
     if isinstance(node, N.Render):
         return f"convexity = {node.convexity}"
     if isinstance(node, N.Minkowski):
@@ -75,7 +135,7 @@ def _args(node: N.Node) -> str:
             text += f", {_special(node)}"
         return text
     if isinstance(node, N.RotateExtrude):
-        return f"angle = {fmt(node.angle)}, convexity = {node.convexity}, {_special(node)}"
+        return f"angle = {fmt(revolve_angle(node.angle))}, convexity = {node.convexity}, {_special(node)}"
     if isinstance(node, N.Offset):
         if node.r is not None:
             return f"r = {fmt(node.r)}, {_special(node)}"

@@ -7,7 +7,7 @@ parents, or equal to one evaluated before, is computed once.
 
 from __future__ import annotations
 
-import math
+import atexit
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable
@@ -19,7 +19,9 @@ from solidgen.errors import GeometryWarning, InvalidArgument
 from solidgen.geom import ops, primitives
 from solidgen.geom.shape import Shape
 from solidgen.geom.solid import Solid
-from solidgen.geom.tessellation import get_fragments_from_r, get_helix_slices
+from solidgen.geom.tessellation import (
+    get_conical_helix_slices, get_diagonal_slices, get_fragments_from_r, get_helix_slices,
+)
 
 Value = Solid | Shape
 
@@ -57,6 +59,8 @@ class GeometryCache:
 
 
 CACHE = GeometryCache()
+# Drop the kernel objects before interpreter shutdown, so nanobind sees nothing leaked.
+atexit.register(CACHE.clear)
 
 _RULES: dict[type, Callable[[N.Node, list[Value]], Value]] = {}
 
@@ -302,31 +306,26 @@ def _max_radius_sqr(shape: Shape) -> float:
 
 
 def extrude_slices(node: N.LinearExtrude, shape: Shape) -> int:
-    """Slices OpenSCAD 2021.01 uses when `slices` is not given."""
+    """Slices OpenSCAD 2021.01 uses when `slices` is not given (GeometryEvaluator's extrudePolygon).
+
+    With twist: a helix over $fn/$fa/$fs, or a conical helix when the scale is
+    uniform and not 1 (a non-uniform scale with twist uses the plain helix).
+    Without twist: one slice, unless a non-uniform scale makes the sides
+    curve, when the longest slanted vertex path over $fs (or $fn) decides.
+    """
     if node.slices is not None:
         return node.slices
     sx, sy = node.scale
     if node.twist != 0:
         r_sqr = _max_radius_sqr(shape)
-        if sx == 1.0 and sy == 1.0:
+        if (sx == 1.0 and sy == 1.0) or sx != sy:
             return get_helix_slices(r_sqr, node.height, node.twist, node.fn, node.fs, node.fa)
-        # A conical helix: arc length of the outermost vertex's path, scaled linearly.
-        r = math.sqrt(r_sqr)
-        t = np.linspace(0.0, 1.0, 257)
-        radius = r * (1.0 + (max(sx, sy) - 1.0) * t)
-        theta = np.radians(abs(node.twist)) * t
-        path = np.column_stack([radius * np.cos(theta), radius * np.sin(theta), node.height * t])
-        length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
-        min_slices = max(math.ceil(abs(node.twist) / 120.0), 1)
-        if node.fn > 0:
-            return max(math.ceil(abs(node.twist) * node.fn / 360.0), min_slices)
-        return max(min(math.ceil(abs(node.twist) / node.fa), math.ceil(length / node.fs)), min_slices)
+        return get_conical_helix_slices(r_sqr, node.height, node.twist, sx, node.fn, node.fs, node.fa)
     if sx != sy:
-        delta = max((float(np.linalg.norm(p - p * [sx, sy], axis=1).max()) for p in shape.polygons()),
-                    default=0.0)
-        if node.fn > 0:
-            return max(int(node.fn), 1)
-        return max(math.ceil(delta / node.fs), 1)
+        points = np.concatenate(shape.polygons())
+        moved = points - points * [sx, sy]
+        delta_sqr = float((moved * moved).sum(axis=1).max(initial=0.0))
+        return get_diagonal_slices(delta_sqr, node.height, node.fn, node.fs)
     return 1
 
 

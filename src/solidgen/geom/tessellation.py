@@ -25,42 +25,98 @@ def get_fragments_from_r(r: float, fn: float = 0, fs: float = 2, fa: float = 12)
     return int(math.ceil(max(min(360.0 / fa, r * 2 * math.pi / fs), 5)))
 
 
+def _helix_arc_length(r_sqr: float, height: float, twist: float) -> float:
+    """Length of the helix a vertex at radius^2 `r_sqr` follows over `twist` degrees (calc.cc)."""
+    turn = twist * (math.pi / 180.0)
+    pitch = height / turn
+    return turn * math.sqrt(r_sqr + pitch * pitch)
+
+
+def _min_twist_slices(twist: float) -> int:
+    # 180 degrees per slice is always non-manifold: at least 3 slices per full turn.
+    return max(int(math.ceil(twist / 120.0)), 1)
+
+
 def get_helix_slices(r_sqr: float, h: float, twist: float,
                      fn: float = 0, fs: float = 2, fa: float = 12) -> int:
     """Slices OpenSCAD uses for a twisted linear_extrude of a shape of max radius^2 `r_sqr`."""
     twist = abs(twist)
-    # At least 3 slices per full turn: 180 degrees per slice is always non-manifold.
-    min_slices = max(int(math.ceil(twist / 120.0)), 1)
+    min_slices = _min_twist_slices(twist)
     if math.sqrt(r_sqr) < GRID_FINE or math.isinf(fn) or math.isnan(fn):
         return min_slices
     if fn > 0.0:
         return max(int(math.ceil(twist / 360.0 * fn)), min_slices)
     fa_slices = int(math.ceil(twist / fa))
-    arc = math.sqrt(r_sqr) * math.radians(twist)
-    fs_slices = int(math.ceil(math.sqrt(arc * arc + h * h) / fs))
+    fs_slices = int(math.ceil(_helix_arc_length(r_sqr, h, twist) / fs))
     return max(min(fa_slices, fs_slices), min_slices)
 
 
+def _archimedes_length(a: float, theta: float) -> float:
+    return 0.5 * a * (theta * math.sqrt(1 + theta * theta) + math.asinh(theta))
+
+
+def get_conical_helix_slices(r_sqr: float, h: float, twist: float, scale: float,
+                             fn: float = 0, fs: float = 2, fa: float = 12) -> int:
+    """Slices for a twisted linear_extrude with a uniform scale other than 1 (calc.cc).
+
+    A vertex follows a conical helix: its XY path is a piece of an Archimedes
+    spiral, whose length with the height as the other leg gives the $fs limit.
+    """
+    twist = abs(twist)
+    r = math.sqrt(r_sqr)
+    min_slices = _min_twist_slices(twist)
+    if r < GRID_FINE or math.isinf(fn) or math.isnan(fn):
+        return min_slices
+    if fn > 0.0:
+        return max(int(math.ceil(twist * fn / 360)), min_slices)
+    rads = twist * (math.pi / 180.0)
+    # Extend the cone to its apex: the spiral runs from angle_start to angle_end there.
+    angle_end = rads * scale / (scale - 1) if scale > 1 else rads / (1 - scale)
+    angle_start = angle_end - rads
+    a = r / angle_end
+    spiral = _archimedes_length(a, angle_end) - _archimedes_length(a, angle_start)
+    total = math.sqrt(spiral * spiral + h * h)
+    fs_slices = int(math.ceil(total / fs))
+    fa_slices = int(math.ceil(twist / fa))
+    return max(min(fa_slices, fs_slices), min_slices)
+
+
+def get_diagonal_slices(delta_sqr: float, h: float, fn: float = 0, fs: float = 2) -> int:
+    """Slices for an untwisted linear_extrude with a non-uniform scale (calc.cc).
+
+    `delta_sqr` is the largest squared XY move of a vertex from bottom to top;
+    $fn is the slice count itself, else the longest slanted path over $fs.
+    """
+    if math.sqrt(delta_sqr) < GRID_FINE or math.isinf(fn) or math.isnan(fn):
+        return 1
+    if fn > 0.0:
+        return max(int(fn), 1)
+    return max(int(math.ceil(math.sqrt(delta_sqr + h * h) / fs)), 1)
+
+
+_DEG2RAD = math.pi / 180.0  # OpenSCAD's M_DEG2RAD (the same double)
+
+
 def _deg2rad(x: float) -> float:
-    # Multiply before dividing, as OpenSCAD's deg2rad does, so results agree to the last bit.
-    return x * math.pi / 180.0
+    # One multiplication by the constant, as OpenSCAD 2021.01's deg2rad: x * pi / 180 would
+    # round twice and differ in the last bit (sin(12) is one such angle).
+    return x * _DEG2RAD
+
+
+# Beyond this, an angle has no fractional degrees left (26 + 26 bits of mantissa): NaN.
+_TRIG_HUGE_VAL = float(1 << 26) * 360.0 * float(1 << 26)
 
 
 def _reduce(x: float) -> float:
-    """Reduce an angle in degrees to [0, 360) the way OpenSCAD does before exact lookups."""
+    """An angle in degrees brought into [0, 360) as OpenSCAD does (x - 360*floor(x/360))."""
     if 0.0 <= x < 360.0:
         return x
-    x = math.fmod(x, 360.0)
-    if x < 0.0:
-        x += 360.0
-        if x >= 360.0:
-            x -= 360.0
-    return x
+    return x - 360.0 * math.floor(x / 360.0)
 
 
 def sin_degrees(x: float) -> float:
     """sin of an angle in degrees, exact at multiples of 30 and 45 degrees (OpenSCAD's rule)."""
-    if not math.isfinite(x):
+    if not -_TRIG_HUGE_VAL < x < _TRIG_HUGE_VAL:
         return math.nan
     x = _reduce(x)
     oppose = x >= 180.0
@@ -81,7 +137,7 @@ def sin_degrees(x: float) -> float:
 
 def cos_degrees(x: float) -> float:
     """cos of an angle in degrees, exact at multiples of 30 and 45 degrees (OpenSCAD's rule)."""
-    if not math.isfinite(x):
+    if not -_TRIG_HUGE_VAL < x < _TRIG_HUGE_VAL:
         return math.nan
     x = _reduce(x)
     oppose = x >= 180.0

@@ -37,19 +37,24 @@ def rotation_euler(a: Sequence[float]) -> np.ndarray:
 
 
 def rotation_axis(angle: float, axis: Sequence[float]) -> np.ndarray:
-    """OpenSCAD's rotate(a, v): `angle` degrees about `axis` (right-handed); a zero axis is no turn."""
+    """OpenSCAD's rotate(a, v): `angle` degrees about `axis` (right-handed); a zero axis is no turn.
+
+    OpenSCAD's angle_axis_degrees: the axis is not normalized first but divided by
+    its squared length where it can be, so rotate(120, [1, 1, 1]) is an exact permutation.
+    """
     v = np.asarray(list(axis) + [0.0] * (3 - len(axis)), dtype=np.float64)[:3]
     m = np.eye(4)
-    mag = float(np.linalg.norm(v))
-    if mag == 0 or not np.isfinite(mag):
+    sq = float(v @ v)
+    if sq == 0 or not np.isfinite(sq):
         return m
-    x, y, z = v / mag
     s, c = sin_degrees(angle), cos_degrees(angle)
-    t = 1.0 - c
+    cv = v * ((1 - c) / sq)
+    us = (v / np.sqrt(sq)) * s
+    x, y, z = v
     m[:3, :3] = [
-        [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
-        [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
-        [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
+        [cv[0] * x + c, cv[1] * x - us[2], cv[2] * x + us[1]],
+        [cv[0] * y + us[2], cv[1] * y + c, cv[2] * y - us[0]],
+        [cv[0] * z - us[1], cv[1] * z + us[0], cv[2] * z + c],
     ]
     return m
 
