@@ -2,7 +2,6 @@
 
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -150,3 +149,9 @@ def test_demo_writes_models_and_pictures(tmp_path):
 def test_version():
     proc = run("--version")
     assert proc.returncode == 0 and proc.stdout.startswith("solidgen ")
+
+
+def test_usage_errors_exit_2_with_a_message(model):
+    proc = run("render", model)
+    assert proc.returncode == 2
+    assert "-o" in proc.stderr and "Traceback" not in proc.stderr

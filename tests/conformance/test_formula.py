@@ -14,7 +14,7 @@ import pytest
 
 import solidgen as sg
 from solidgen.csg.dump import number, stream_number
-from solidgen.geom.ops import revolve_angle, revolve_steps
+from solidgen.geom.extrude import revolve_angle, revolve_steps
 from solidgen.geom.tessellation import (
     GRID_FINE, cos_degrees, get_conical_helix_slices, get_diagonal_slices, get_fragments_from_r,
     get_helix_slices, sin_degrees,

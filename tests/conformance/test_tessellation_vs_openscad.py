@@ -24,7 +24,7 @@ import pytest
 import solidgen as sg
 from openscad_runner import nearest_distances, point_set_distance
 from solidgen.csg.dump import dump
-from solidgen.geom.ops import CLIPPER_SCALE
+from solidgen.geom.offset import CLIPPER_SCALE
 from solidgen.geom.tessellation import cos_degrees, sin_degrees
 
 pytestmark = pytest.mark.slow

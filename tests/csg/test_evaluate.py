@@ -1,7 +1,6 @@
 """Evaluation: booleans against analytic volumes, transforms, the cache, OpenSCAD's soft rules."""
 
 import math
-import warnings
 
 import numpy as np
 import pytest

@@ -10,6 +10,7 @@ from typing import Annotated, Optional
 import typer
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+                  pretty_exceptions_enable=False,
                   help="Procedural solid modeling: render, inspect and convert models.")
 _state = {"debug": False}
 
@@ -88,29 +89,18 @@ def main() -> None:
 
     warnings.showwarning = show_warning
     try:
-        app(standalone_mode=False)
+        app()  # standalone: click reports usage errors itself, with exit code 2
     except SolidgenError as err:
         if _state["debug"]:
             raise
         print(f"ERROR: {err}", file=sys.stderr)
         sys.exit(1)
-    except typer.Exit as err:
-        sys.exit(err.exit_code)
-    except typer.Abort:
-        print("Aborted.", file=sys.stderr)
-        sys.exit(130)
-    except Exception as err:  # click's usage errors carry their own formatting
-        import click
-
-        if isinstance(err, click.ClickException):
-            err.show()
-            sys.exit(err.exit_code)
+    except Exception as err:  # a bug of ours: one line unless --debug
         if _state["debug"]:
             raise
         print(f"ERROR: internal error: {type(err).__name__}: {err} (run with --debug for the traceback)",
               file=sys.stderr)
         sys.exit(1)
-
 
 if __name__ == "__main__":
     main()

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from solidgen.csg import nodes as N
-from solidgen.geom.ops import revolve_angle
+from solidgen.geom.extrude import revolve_angle
 
 
 _SIX_DIGITS = Context(prec=6, rounding=ROUND_HALF_UP)

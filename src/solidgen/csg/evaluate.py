@@ -16,7 +16,7 @@ import numpy as np
 
 from solidgen.csg import nodes as N
 from solidgen.errors import GeometryWarning, InvalidArgument
-from solidgen.geom import ops, primitives
+from solidgen.geom import extrude, offset, ops, primitives
 from solidgen.geom.shape import Shape
 from solidgen.geom.solid import Solid
 from solidgen.geom.tessellation import (
@@ -335,7 +335,7 @@ def _linear_extrude(node: N.LinearExtrude, values: list[Value]) -> Value:
     shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
     if shape.is_empty():
         return Solid()
-    return ops.linear_extrude(shape, node.height, center=node.center, twist=node.twist,
+    return extrude.linear_extrude(shape, node.height, center=node.center, twist=node.twist,
                               slices=extrude_slices(node, shape), scale=node.scale)
 
 
@@ -347,7 +347,7 @@ def _rotate_extrude(node: N.RotateExtrude, values: list[Value]) -> Value:
         return Solid()
     max_x = max(float(np.abs(p[:, 0]).max()) for p in shape.polygons())
     fragments = get_fragments_from_r(max_x, node.fn, node.fs, node.fa)
-    return ops.rotate_extrude(shape, angle=node.angle, fragments=fragments)
+    return extrude.rotate_extrude(shape, angle=node.angle, fragments=fragments)
 
 
 @_rule(N.Offset)
@@ -356,8 +356,8 @@ def _offset(node: N.Offset, values: list[Value]) -> Value:
     shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
     if node.r is not None:
         fragments = get_fragments_from_r(abs(node.r), node.fn, node.fs, node.fa)
-        return ops.offset(shape, r=node.r, fragments=fragments)
-    return ops.offset(shape, delta=node.delta, chamfer=node.chamfer)
+        return offset.offset(shape, r=node.r, fragments=fragments)
+    return offset.offset(shape, delta=node.delta, chamfer=node.chamfer)
 
 
 @_rule(N.Projection)

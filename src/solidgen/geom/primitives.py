@@ -229,7 +229,7 @@ def pyramid(base: np.ndarray, h: float, *, center: bool = False) -> Solid:
 
 def torus(R: float, r: float, major_fragments: int, minor_fragments: int) -> Solid:
     """A ring torus around Z: OpenSCAD's rotate_extrude() translate([R, 0]) circle(r)."""
-    from solidgen.geom.ops import rotate_extrude
+    from solidgen.geom.extrude import rotate_extrude
 
     if r <= 0 or R <= r:
         raise InvalidArgument(f"torus needs 0 < r < R (got R={R}, r={r}); a spindle torus is not a manifold")
