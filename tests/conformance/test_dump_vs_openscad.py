@@ -8,7 +8,11 @@ import solidgen as sg
 # OpenSCAD's render() is not in the top-level namespace, where `solidgen.render` is the renderer.
 from solidgen.api import render
 
-pytestmark = pytest.mark.slow
+pytestmark = [
+    pytest.mark.slow,
+    # Some one-liners clamp $fa/$fs on purpose; OpenSCAD warns the same words.
+    pytest.mark.filterwarnings(r"ignore:\$f[as] too small - clamping to 0.010000"),
+]
 
 C = sg.cube(1)
 S = sg.sphere(1)

@@ -27,7 +27,11 @@ from solidgen.csg.dump import dump
 from solidgen.geom.offset import CLIPPER_SCALE
 from solidgen.geom.tessellation import cos_degrees, sin_degrees
 
-pytestmark = pytest.mark.slow
+pytestmark = [
+    pytest.mark.slow,
+    # The LIMITS cases clamp $fa/$fs on purpose; OpenSCAD warns the same words.
+    pytest.mark.filterwarnings(r"ignore:\$f[as] too small - clamping to 0.010000"),
+]
 
 # OFF and SVG keep 6 significant digits.
 REL = 1e-5

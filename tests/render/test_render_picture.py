@@ -134,9 +134,10 @@ def test_ring_has_a_hole():
     assert covered(image)[H // 2, W // 2 + int(0.35 * H)]
 
 
-@pytest.mark.parametrize("empty", [Solid(), Mesh.empty(), Shape()])
-def test_empty_model_renders_background(empty):
-    image = render(empty, width=W, height=H)
+# Factories, not instances: pytest keeps parameters alive until exit, past the kernel's teardown.
+@pytest.mark.parametrize("make_empty", [Solid, Mesh.empty, Shape], ids=["solid", "mesh", "shape"])
+def test_empty_model_renders_background(make_empty):
+    image = render(make_empty(), width=W, height=H)
     assert image.shape == (H, W, 3)
     assert np.all(image == BACKGROUND)
 
