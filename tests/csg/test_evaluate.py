@@ -175,3 +175,12 @@ def test_polyhedron_node():
     broken = sg.polyhedron([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [[0, 1, 2], [0, 3, 1], [0, 2, 3]])
     with pytest.raises(sg.GeometryError, match="pass repair=True"):
         broken.solid()
+
+
+def test_deep_trees_dump_without_recursion():
+    node = sg.cube(1)
+    for _ in range(3000):
+        node = node.translate([1, 0, 0])
+    text = node.dump()
+    assert text.count("multmatrix(") == 3000 and text.rstrip().endswith("}")
+    assert "\t" * 3000 + "cube(size = [1, 1, 1], center = false);" in text

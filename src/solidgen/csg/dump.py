@@ -169,8 +169,7 @@ def openscad_equivalent(node: N.Node) -> N.Node:
     from solidgen import api
 
     if isinstance(node, N.Prism):
-        solid = api.linear_extrude(node.h, api.polygon(node.base), center=node.center)
-        return solid
+        return api.linear_extrude(node.h, api.polygon(node.base), center=node.center)
     if isinstance(node, N.Torus):
         return N.RotateExtrude(angle=360.0, fn=node.fn, fa=node.fa, fs=node.fs, children=(
             api.translate([node.R, 0, 0], api.circle(node.r, fn=node.fn, fa=node.fa, fs=node.fs)),))
@@ -183,17 +182,23 @@ def openscad_equivalent(node: N.Node) -> N.Node:
     return node
 
 
-def _lines(node: N.Node, depth: int, out: list[str]) -> None:
-    node = openscad_equivalent(node)
-    pad = "\t" * depth
-    head = f"{pad}{node.name}({_args(node)})"
-    if not node.children:
-        out.append(head + ";")
-        return
-    out.append(head + " {")
-    for child in node.children:
-        _lines(child, depth + 1, out)
-    out.append(pad + "}")
+def _lines(root: N.Node, out: list[str]) -> None:
+    """Append the dump of `root`, one line a node; iterative, so deep trees cannot overflow."""
+    stack: list[tuple[N.Node | None, int]] = [(root, 0)]
+    while stack:
+        node, depth = stack.pop()
+        pad = "\t" * depth
+        if node is None:  # the end of a node's children
+            out.append(pad + "}")
+            continue
+        node = openscad_equivalent(node)
+        head = f"{pad}{node.name}({_args(node)})"
+        if not node.children:
+            out.append(head + ";")
+            continue
+        out.append(head + " {")
+        stack.append((None, depth))
+        stack.extend((child, depth + 1) for child in reversed(node.children))
 
 
 def dump(node: N.Node | Iterable[N.Node]) -> str:
@@ -201,5 +206,5 @@ def dump(node: N.Node | Iterable[N.Node]) -> str:
     roots = [node] if isinstance(node, N.Node) else list(node)
     out: list[str] = []
     for root in roots:
-        _lines(root, 0, out)
+        _lines(root, out)
     return "\n".join(out) + "\n"
