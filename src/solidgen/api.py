@@ -279,14 +279,18 @@ def minkowski(*nodes: N.Node | Iterable[N.Node], convexity: int = 0) -> N.Node:
 
 def linear_extrude(height: Number = 100, *nodes: N.Node | Iterable[N.Node], center: bool = False,
                    convexity: int = 1, twist: Number = 0, slices: int | None = None,
+                   segments: int | None = None,
                    scale: Number | Sequence[Number] = 1.0,
                    fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     """Extrude 2D children up +Z by `height`, turning clockwise by `twist` degrees and scaling the top."""
     fn, fa, fs = _check_special(fn, fa, fs)
     if slices is not None and int(slices) < 1:
         raise InvalidArgument(f"linear_extrude slices must be at least 1, got {slices}")
+    if segments is not None and int(segments) < 0:
+        raise InvalidArgument(f"linear_extrude segments must not be negative, got {segments}")
     return N.LinearExtrude(height=float(height), center=bool(center), convexity=int(convexity),
                            twist=float(twist), slices=None if slices is None else int(slices),
+                           segments=None if segments is None else int(segments),
                            scale=_vec(scale, 2, "linear_extrude scale"), fn=fn, fa=fa, fs=fs,
                            children=_nodes(nodes))
 

@@ -184,3 +184,13 @@ def test_deep_trees_dump_without_recursion():
     text = node.dump()
     assert text.count("multmatrix(") == 3000 and text.rstrip().endswith("}")
     assert "\t" * 3000 + "cube(size = [1, 1, 1], center = false);" in text
+
+
+def test_linear_extrude_segments_split_edges_without_changing_the_shape():
+    plain = sg.square(10).linear_extrude(5)
+    split = sg.square(10).linear_extrude(5, segments=40)
+    assert split.volume() == pytest.approx(plain.volume())
+    assert split.solid().n_vertices == 2 * 40
+    twisted = sg.square(10, center=True).linear_extrude(5, twist=60, slices=10, segments=40)
+    assert twisted.solid().n_vertices == 11 * 40
+    assert "segments = 40" in split.dump()

@@ -130,6 +130,8 @@ def _args(node: N.Node) -> str:
             text += f", twist = {fmt(node.twist)}"
         if node.slices is not None:
             text += f", slices = {node.slices}"
+        if node.segments is not None:  # later OpenSCAD releases write it here
+            text += f", segments = {node.segments}"
         text += f", scale = {fmt(node.scale)}"
         if node.slices is None:
             text += f", {_special(node)}"

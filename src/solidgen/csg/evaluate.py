@@ -140,13 +140,17 @@ def _empty(dim: int) -> Value:
     return Shape() if dim == 2 else Solid()
 
 
+def _merged(values: list[Value], kind: type) -> Value:
+    """The union of operands already known to be of one kind (none: empty)."""
+    if len(values) == 1:
+        return values[0]
+    return kind.boolean(values, "union") if values else kind()
+
+
 def _union_of(node: N.Node, values: list[Value]) -> Value:
+    """The implicit union of a node's children, as OpenSCAD's group of them."""
     dim, kept = _same_dim(node, values)
-    if not kept:
-        return _empty(dim)
-    if len(kept) == 1:
-        return kept[0]
-    return (Shape if dim == 2 else Solid).boolean(kept, "union")
+    return _merged(kept, Shape if dim == 2 else Solid)
 
 
 def _children_of_dim(node: N.Node, values: list[Value], want: int, what: str) -> list[Value]:
@@ -332,17 +336,18 @@ def extrude_slices(node: N.LinearExtrude, shape: Shape) -> int:
 @_rule(N.LinearExtrude)
 def _linear_extrude(node: N.LinearExtrude, values: list[Value]) -> Value:
     shapes = _children_of_dim(node, values, 2, "linear_extrude")
-    shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
+    shape = _merged(shapes, Shape)
     if shape.is_empty():
         return Solid()
     return extrude.linear_extrude(shape, node.height, center=node.center, twist=node.twist,
-                              slices=extrude_slices(node, shape), scale=node.scale)
+                                  slices=extrude_slices(node, shape), scale=node.scale,
+                                  segments=node.segments or 0)
 
 
 @_rule(N.RotateExtrude)
 def _rotate_extrude(node: N.RotateExtrude, values: list[Value]) -> Value:
     shapes = _children_of_dim(node, values, 2, "rotate_extrude")
-    shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
+    shape = _merged(shapes, Shape)
     if shape.is_empty():
         return Solid()
     max_x = max(float(np.abs(p[:, 0]).max()) for p in shape.polygons())
@@ -353,7 +358,7 @@ def _rotate_extrude(node: N.RotateExtrude, values: list[Value]) -> Value:
 @_rule(N.Offset)
 def _offset(node: N.Offset, values: list[Value]) -> Value:
     shapes = _children_of_dim(node, values, 2, "offset")
-    shape = Shape.boolean(shapes, "union") if len(shapes) > 1 else (shapes[0] if shapes else Shape())
+    shape = _merged(shapes, Shape)
     if node.r is not None:
         fragments = get_fragments_from_r(abs(node.r), node.fn, node.fs, node.fa)
         return offset.offset(shape, r=node.r, fragments=fragments)
@@ -363,5 +368,5 @@ def _offset(node: N.Offset, values: list[Value]) -> Value:
 @_rule(N.Projection)
 def _projection(node: N.Projection, values: list[Value]) -> Value:
     solids = _children_of_dim(node, values, 3, "projection")
-    solid = Solid.boolean(solids, "union") if len(solids) > 1 else (solids[0] if solids else Solid())
+    solid = _merged(solids, Solid)
     return ops.projection(solid, cut=node.cut)

@@ -321,6 +321,7 @@ class LinearExtrude(Node):
     twist: float = 0.0
     slices: int | None = None
     scale: Vec = (1.0, 1.0)
+    segments: int | None = None
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0

@@ -144,12 +144,41 @@ def _signed_area(outline: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
+def split_outlines(outlines: list[np.ndarray], segments: int) -> list[np.ndarray]:
+    """Outlines with points added along their edges until they have `segments` points in all.
+
+    The shape is unchanged; the extra points let a twist bend long edges. Each
+    edge gets a share of the new points in proportion to its length.
+    """
+    total = sum(len(o) for o in outlines)
+    extra = segments - total
+    if extra <= 0:
+        return outlines
+    edges = [np.roll(o, -1, axis=0) - o for o in outlines]
+    lengths = np.concatenate([np.linalg.norm(e, axis=1) for e in edges])
+    share = extra * lengths / lengths.sum()
+    counts = np.floor(share).astype(int)
+    # Largest remainders get the points left over, so the total is exact.
+    counts[np.argsort(share - counts)[::-1][:extra - counts.sum()]] += 1
+    out, start = [], 0
+    for o, e in zip(outlines, edges):
+        pieces = []
+        for i in range(len(o)):
+            t = np.arange(counts[start + i] + 1)[:, None] / (counts[start + i] + 1)
+            pieces.append(o[i] + t * e[i])
+        out.append(np.concatenate(pieces))
+        start += len(o)
+    return out
+
+
 def linear_extrude(shape: Shape, height: float, *, center: bool = False, twist: float = 0.0,
-                   slices: int = 1, scale: Sequence[float] = (1.0, 1.0)) -> Solid:
+                   slices: int = 1, scale: Sequence[float] = (1.0, 1.0), segments: int = 0) -> Solid:
     """Extrude up +Z; OpenSCAD's twist turns the top clockwise by `twist` degrees.
 
     The mesh is OpenSCAD 2021.01's, triangle for triangle on the sides, so a
-    twisted or scaled extrusion has OpenSCAD's vertices and volume.
+    twisted or scaled extrusion has OpenSCAD's vertices and volume. `segments`
+    (from later OpenSCAD releases) first splits the outline's edges so it has
+    that many points.
     """
     if shape.is_empty() or height <= 0:
         return Solid()
@@ -158,7 +187,8 @@ def linear_extrude(shape: Shape, height: float, *, center: bool = False, twist: 
         raise InvalidArgument(f"linear_extrude scale must not be negative, got [{sx}, {sy}]")
     h1, h2 = (-height / 2.0, height / 2.0) if center else (0.0, float(height))
     slices = max(int(slices), 1)
-    verts, tris = _extrude_mesh(shape.polygons(), h1, h2, float(twist), slices, sx, sy)
+    outlines = split_outlines(shape.polygons(), int(segments))
+    verts, tris = _extrude_mesh(outlines, h1, h2, float(twist), slices, sx, sy)
     if (sx == 0) != (sy == 0):
         verts, tris = _weld(verts, tris)
         top = verts[:, 2] == verts[:, 2].max()
