@@ -51,6 +51,7 @@ import numpy as np
 
 import solidgen as sg
 from solidgen.csg.evaluate import CACHE
+from solidgen import showcase
 from solidgen.geom import primitives
 from solidgen.geom.solid import Solid
 
@@ -239,19 +240,7 @@ MENGER_DEPTH = 3
 
 def menger_bars() -> list[tuple[tuple[float, float, float], tuple[float, float, float]]]:
     """(size, offset) of every tunnel, the same list for solidgen and the kernel."""
-    size = 3.0 ** MENGER_DEPTH
-    bars = []
-    for level in range(MENGER_DEPTH):
-        hole = 3.0 ** (MENGER_DEPTH - level - 1)
-        cells = 3 ** level
-        step = size / cells
-        for i in range(cells):
-            for j in range(cells):
-                a, b = i * step + hole, j * step + hole
-                bars.append(((size + 2, hole, hole), (-1.0, a, b)))
-                bars.append(((hole, size + 2, hole), (a, -1.0, b)))
-                bars.append(((hole, hole, size + 2), (a, b, -1.0)))
-    return bars
+    return showcase.menger_bars(MENGER_DEPTH)
 
 
 def menger_sg() -> sg.Node:

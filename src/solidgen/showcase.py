@@ -45,8 +45,8 @@ def goblet() -> Node:
     return sg.rotate_extrude(sg.polygon(profile), fn=96).color("gold")
 
 
-def menger(depth: int = 3) -> Node:
-    """The Menger sponge: a cube minus the cross of square tunnels at every level."""
+def menger_bars(depth: int = 3) -> list[tuple[tuple[float, float, float], tuple[float, float, float]]]:
+    """(size, offset) of every square tunnel of a Menger sponge of edge 3**depth."""
     size = 3.0 ** depth
     bars = []
     for level in range(depth):
@@ -56,10 +56,16 @@ def menger(depth: int = 3) -> Node:
         for i in range(cells):
             for j in range(cells):
                 a, b = i * step + hole, j * step + hole
-                bars.append(sg.cube([size + 2, hole, hole]).translate([-1, a, b]))
-                bars.append(sg.cube([hole, size + 2, hole]).translate([a, -1, b]))
-                bars.append(sg.cube([hole, hole, size + 2]).translate([a, b, -1]))
-    return sg.difference(sg.cube(size), *bars).color("orange")
+                bars.append(((size + 2, hole, hole), (-1.0, a, b)))
+                bars.append(((hole, size + 2, hole), (a, -1.0, b)))
+                bars.append(((hole, hole, size + 2), (a, b, -1.0)))
+    return bars
+
+
+def menger(depth: int = 3) -> Node:
+    """The Menger sponge: a cube minus the cross of square tunnels at every level."""
+    bars = [sg.cube(list(size)).translate(offset) for size, offset in menger_bars(depth)]
+    return sg.difference(sg.cube(3.0 ** depth), *bars).color("orange")
 
 
 def rounded_prism() -> Node:
