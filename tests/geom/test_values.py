@@ -99,3 +99,10 @@ def test_trimesh_round_trip():
     tm = s.to_trimesh()
     assert isinstance(tm, trimesh.Trimesh) and tm.is_watertight
     assert Solid.from_trimesh(tm).volume() == pytest.approx(s.volume())
+
+
+def test_to_mesh_default_colour_for_uncoloured_parts():
+    s = P.cube([1, 1, 1]).color((1, 0, 0, 1)) | P.cube([1, 1, 1]).translate([2, 0, 0])
+    fc = s.to_mesh(default_color=(0, 0, 1, 1)).face_colors
+    assert (fc == [0, 0, 1, 1]).all(axis=1).sum() == 12
+    assert (fc == [1, 0, 0, 1]).all(axis=1).sum() == 12

@@ -178,8 +178,12 @@ class Solid:
 
     # -- conversions --------------------------------------------------------------
 
-    def to_mesh(self) -> Mesh:
-        """Indexed triangles, with per-face colours when any part is coloured."""
+    def to_mesh(self, *, default_color: RGBA = (1.0, 1.0, 1.0, 1.0)) -> Mesh:
+        """Indexed triangles, with per-face colours when any part is coloured.
+
+        Args:
+            default_color: the colour of uncoloured parts of a partly coloured solid.
+        """
         from solidgen.geom.mesh import Mesh
 
         mesh = self.manifold.to_mesh64()
@@ -187,7 +191,7 @@ class Solid:
         faces = np.asarray(mesh.tri_verts, dtype=np.int64)
         colors = None
         if self.colors:
-            colors = np.ones((len(faces), 4), np.float32)
+            colors = np.tile(np.asarray(default_color, np.float32), (len(faces), 1))
             run_index = np.asarray(mesh.run_index, dtype=np.int64) // 3
             for k, oid in enumerate(np.asarray(mesh.run_original_id)):
                 rgba = self.colors.get(int(oid))

@@ -25,12 +25,12 @@ def as_mesh(obj: Any) -> Mesh:
     """The triangles of a Mesh, or of anything with a `.to_mesh()` (Solid, Shape).
 
     The uncoloured parts of a partly coloured Solid take OpenSCAD's default
-    face colour, as in OpenSCAD (Solid.to_mesh would make them white).
+    face colour, as in OpenSCAD.
     """
     if isinstance(obj, Mesh):
         return obj
-    if isinstance(obj, Solid) and obj.colors:
-        obj = obj.color((*colors.FACE, 1.0))
+    if isinstance(obj, Solid):
+        return obj.to_mesh(default_color=(*colors.FACE, 1.0))
     to_mesh = getattr(obj, "to_mesh", None)
     if not callable(to_mesh):
         raise InvalidArgument(f"cannot render a {type(obj).__name__}: expected a Mesh, Solid, Shape "
@@ -41,27 +41,13 @@ def as_mesh(obj: Any) -> Mesh:
     return mesh
 
 
-def used_bounds(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
-    """(min, max) corners of the vertices that faces use; zeros when empty.
-
-    Mesh.bounds() gives the same, but finds the used vertices with np.unique
-    (a sort); a boolean mask is several times faster on large meshes.
-    """
-    if mesh.is_empty():
-        return np.zeros(3), np.zeros(3)
-    used = np.zeros(mesh.n_vertices, dtype=bool)
-    used[mesh.faces.reshape(-1)] = True
-    points = mesh.vertices[used]
-    return points.min(axis=0), points.max(axis=0)
-
-
 def default_camera(mesh: Mesh, *, width: int, height: int) -> Camera:
     """OpenSCAD's default view of the model, fitted to the picture.
 
     A flat model (one that lies in a plane z = const, as a 2D shape does) is
     seen from straight above, in ortho.
     """
-    lo, hi = used_bounds(mesh)
+    lo, hi = mesh.bounds()
     if not mesh.is_empty() and hi[2] == lo[2]:
         return Camera.frame(lo, hi, width=width, height=height, rotate=TOP_ROTATION, projection="ortho")
     return Camera.frame(lo, hi, width=width, height=height, rotate=DEFAULT_ROTATION)
@@ -71,7 +57,7 @@ def _axis_length(mesh: Mesh, camera: Camera) -> float:
     """Axes reach well past the model (or a fair way across the view when there is none)."""
     if mesh.is_empty():
         return 0.5 * camera.distance
-    lo, hi = used_bounds(mesh)
+    lo, hi = mesh.bounds()
     reach = float(np.abs(np.concatenate([lo, hi])).max())
     return 1.5 * reach if reach > 0 else 0.5 * camera.distance
 
