@@ -31,7 +31,7 @@ def _vec(value: Number | Sequence[Number], n: int, what: str) -> tuple[float, ..
     return tuple(values)
 
 
-def _radius(r: Number | None, d: Number | None, default: float, what: str) -> float:
+def _radius(r: Number | None, d: Number | None, default: float) -> float:
     if d is not None:
         return float(d) / 2.0
     if r is not None:
@@ -92,7 +92,7 @@ def sphere(r: Number | None = None, *, d: Number | None = None,
            fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     """A sphere tessellated exactly as OpenSCAD's (rings, no poles)."""
     fn, fa, fs = _primitive_special(fn, fa, fs)
-    return N.Sphere(r=_radius(r, d, 1.0, "sphere"), fn=fn, fa=fa, fs=fs)
+    return N.Sphere(r=_radius(r, d, 1.0), fn=fn, fa=fa, fs=fs)
 
 
 def cylinder(h: Number = 1, r1: Number | None = None, r2: Number | None = None,
@@ -105,9 +105,9 @@ def cylinder(h: Number = 1, r1: Number | None = None, r2: Number | None = None,
         InvalidArgument: if `h` or a radius is negative.
     """
     fn, fa, fs = _primitive_special(fn, fa, fs)
-    base = _radius(r, d, 1.0, "cylinder")
-    bottom = _radius(r1, d1, base, "cylinder")
-    top = _radius(r2, d2, base, "cylinder")
+    base = _radius(r, d, 1.0)
+    bottom = _radius(r1, d1, base)
+    top = _radius(r2, d2, base)
     if h < 0 or bottom < 0 or top < 0:
         raise InvalidArgument(f"cylinder needs h >= 0 and radii >= 0 (got h={h}, r1={bottom}, r2={top})")
     return N.Cylinder(h=float(h), r1=bottom, r2=top, center=bool(center), fn=fn, fa=fa, fs=fs)
@@ -177,7 +177,7 @@ def wedge(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
 def circle(r: Number | None = None, *, d: Number | None = None,
            fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     fn, fa, fs = _primitive_special(fn, fa, fs)
-    return N.Circle(r=_radius(r, d, 1.0, "circle"), fn=fn, fa=fa, fs=fs)
+    return N.Circle(r=_radius(r, d, 1.0), fn=fn, fa=fa, fs=fs)
 
 
 def square(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:

@@ -13,7 +13,7 @@ from solidgen.errors import GeometryWarning
 
 
 def box(lo, hi):
-    return sg.cube([h - l for l, h in zip(lo, hi)]).translate(lo)
+    return sg.cube([b - a for a, b in zip(lo, hi)]).translate(lo)
 
 
 @settings(max_examples=40, deadline=None)

@@ -37,7 +37,7 @@ def render(
     model: Annotated[Path, typer.Argument(help="A .py model or a mesh file (.stl .obj .off .ply .3mf .glb .amf).")],
     output: Annotated[Path, typer.Option("-o", "--output", help="Output file; its suffix picks the format: "
                                          ".stl .obj .off .ply .3mf .glb .png .svg .dxf .csg")],
-    define: Annotated[list[str], typer.Option("-D", help="Model parameter name=value (repeatable).")] = [],
+    define: Annotated[Optional[list[str]], typer.Option("-D", help="Model parameter name=value (repeatable).")] = None,
     camera: Annotated[Optional[str], typer.Option(help="OpenSCAD camera: tx,ty,tz,rx,ry,rz,dist or "
                                                   "ex,ey,ez,cx,cy,cz.")] = None,
     imgsize: Annotated[str, typer.Option(help="Picture size W,H.")] = "1024,768",
@@ -47,16 +47,16 @@ def render(
     """Evaluate MODEL and write it to OUTPUT (a mesh, a 2D drawing, a .csg tree or a PNG picture)."""
     from solidgen.cli.commands import render_model
 
-    render_model(model, output, define, camera=camera, imgsize=imgsize, edges=edges, axes=axes)
+    render_model(model, output, define or [], camera=camera, imgsize=imgsize, edges=edges, axes=axes)
 
 
 @app.command()
 def info(file: Annotated[Path, typer.Argument(help="A model or mesh file.")],
-         define: Annotated[list[str], typer.Option("-D", help="Model parameter name=value.")] = []) -> None:
+         define: Annotated[Optional[list[str]], typer.Option("-D", help="Model parameter name=value.")] = None) -> None:
     """Print volume, area, bounds, manifold status and triangle count."""
     from solidgen.cli.commands import print_info
 
-    print_info(file, define)
+    print_info(file, define or [])
 
 
 @app.command()
