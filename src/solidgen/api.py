@@ -220,7 +220,7 @@ def render(*nodes: N.Node | Iterable[N.Node], convexity: int = 1) -> N.Node:
 
 
 def _matrix_node(m: np.ndarray, nodes: tuple) -> N.Node:
-    return N.MultMatrix(matrix=tuple(map(tuple, m)), children=_nodes(nodes))
+    return N.MultMatrix(matrix=tuple(map(tuple, m.tolist())), children=_nodes(nodes))
 
 
 def translate(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:

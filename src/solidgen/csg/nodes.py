@@ -24,11 +24,18 @@ if TYPE_CHECKING:
 Vec = tuple[float, ...]
 
 
+_SCALARS = (float, int, bool, str, type(None))
+
+
 def _freeze(value: Any) -> Any:
     """A hashable, repr-stable form of a parameter (arrays become tuples)."""
+    if type(value) in _SCALARS:
+        return value
     if isinstance(value, np.ndarray):
         return _freeze(value.tolist())
     if isinstance(value, (list, tuple)):
+        if type(value) is tuple and all(type(v) in _SCALARS for v in value):
+            return value
         return tuple(_freeze(v) for v in value)
     if isinstance(value, np.generic):
         return value.item()
@@ -45,10 +52,18 @@ class Node(NodeAPI):
     key: bytes = field(init=False, repr=False, compare=False, default=b"")
     dim: int = field(init=False, repr=False, compare=False, default=0)
 
+    @classmethod
+    def _param_names(cls) -> tuple[str, ...]:
+        """The dataclass fields that are the node's own arguments (looked up once per class)."""
+        names = cls.__dict__.get("_names")
+        if names is None:
+            names = tuple(f.name for f in fields(cls) if f.name not in ("children", "key", "dim"))
+            cls._names = names
+        return names
+
     def __post_init__(self) -> None:
-        for f in fields(self):
-            if f.name not in ("children", "key", "dim"):
-                object.__setattr__(self, f.name, _freeze(getattr(self, f.name)))
+        for name in self._param_names():
+            object.__setattr__(self, name, _freeze(getattr(self, name)))
         object.__setattr__(self, "children", tuple(self.children))
         self._set_key()
         dim = self.fixed_dim if self.fixed_dim is not None else self._children_dim()
@@ -56,7 +71,7 @@ class Node(NodeAPI):
 
     def params(self) -> dict[str, Any]:
         """The node's own arguments, in declaration order (children excluded)."""
-        return {f.name: getattr(self, f.name) for f in fields(self) if f.name not in ("children", "key", "dim")}
+        return {name: getattr(self, name) for name in self._param_names()}
 
     def _key_material(self) -> bytes:
         return repr(self.params()).encode()
