@@ -1,0 +1,33 @@
+"""Errors of the OpenSCAD front end: a syntax error names file, line and column."""
+
+from __future__ import annotations
+
+from solidgen.errors import SolidgenError
+
+
+class ScadSyntaxError(SolidgenError):
+    """A .scad source that OpenSCAD's parser would reject.
+
+    The message reads ``file:line:column: syntax error: <reason>`` followed by
+    the offending source line and a caret under the column.
+
+    Args:
+        file: the file name given to the parser.
+        line: 1-based line number.
+        column: 1-based column (in characters).
+        reason: what was wrong, e.g. "unexpected ';'; expected one of ...".
+        source_line: the text of that line, shown under the message (None: not shown).
+    """
+
+    def __init__(self, file: str, line: int, column: int, reason: str,
+                 source_line: str | None = None) -> None:
+        self.file = file
+        self.line = line
+        self.column = column
+        self.reason = reason
+        self.source_line = source_line
+        message = f"{file}:{line}:{column}: syntax error: {reason}"
+        if source_line is not None:
+            text = source_line.expandtabs(1)
+            message += f"\n    {text}\n    {' ' * (column - 1)}^"
+        super().__init__(message)
