@@ -1,0 +1,70 @@
+"""OpenSCAD's run-time values as Python values, shared by the evaluator and the builtins.
+
+undef is `UNDEF`; booleans are `bool`; numbers are `float` (OpenSCAD has only
+doubles); strings are `str`; vectors are `tuple`s of values; ranges are
+`Range`; function literals are `FunctionValue` closures.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Union
+
+
+class _Undef:
+    """The one undef value."""
+
+    __slots__ = ()
+    _instance: _Undef | None = None
+
+    def __new__(cls) -> _Undef:
+        if cls._instance is None:
+            cls._instance = super().__new__(cls)
+        return cls._instance
+
+    def __repr__(self) -> str:
+        return "undef"
+
+    def __bool__(self) -> bool:
+        return False
+
+
+UNDEF = _Undef()
+
+
+@dataclass(frozen=True, slots=True)
+class Range:
+    """`[start : step : end]`; iterating yields start, start+step, ... up to end inclusive."""
+
+    start: float
+    step: float
+    end: float
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class FunctionValue:
+    """A function literal: its parameters (name, default expression or None), body and scope."""
+
+    params: tuple[tuple[str, Any], ...]
+    body: Any
+    scope: Any
+
+
+Value = Union[_Undef, bool, float, str, tuple, Range, FunctionValue]
+
+
+def type_name(value: Value) -> str:
+    """OpenSCAD's name for a value's type, as warnings print it."""
+    if value is UNDEF:
+        return "undefined"
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, float):
+        return "number"
+    if isinstance(value, str):
+        return "string"
+    if isinstance(value, tuple):
+        return "vector"
+    if isinstance(value, Range):
+        return "range"
+    return "function"
