@@ -450,3 +450,19 @@ def test_save_rejects_other_objects(tmp_path):
 def test_solid_from_loaded_mesh(tmp_path, solid):
     save(solid, tmp_path / "again.3mf")
     assert isinstance(load(tmp_path / "again.3mf").to_solid(), Solid)
+
+
+def test_3mf_bare_model_part_reads(tmp_path):
+    """A .3mf holding only the model XML (no zip), as OpenSCAD's regression data keeps it."""
+    import zipfile
+
+    from solidgen.geom.primitives import cube
+    from solidgen.io import load, save
+
+    packed = tmp_path / "box.3mf"
+    save(cube([1, 2, 3]), packed)
+    with zipfile.ZipFile(packed) as z:
+        xml = z.read("3D/3dmodel.model")
+    bare = tmp_path / "bare.3mf"
+    bare.write_bytes(xml)
+    assert load(bare).merged().volume() == pytest.approx(6)

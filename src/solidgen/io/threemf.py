@@ -69,10 +69,15 @@ def encode(mesh: Mesh) -> bytes:
 def decode(data: bytes, path: str | os.PathLike) -> Mesh:
     """A Mesh of everything the package's build places, in millimetres.
 
+    A bare model part (the XML alone, as some tools and OpenSCAD's tests keep
+    it) is read too.
+
     Raises:
         FileFormatError: for a bad zip, a missing model part, bad XML (its line and
             column), or a bad vertex, index or colour (the object and element).
     """
+    if data.lstrip()[:5] in (b"<?xml", b"<mode"):
+        return _Model(parse_xml(data, path, "model"), path, "model").mesh()
     package = open_zip(data, path, "3MF is a zip package")
     names = {n.lower().lstrip("/"): n for n in package.namelist()}
     part = _model_part(package, names, path)
