@@ -454,8 +454,6 @@ def test_solid_from_loaded_mesh(tmp_path, solid):
 
 def test_3mf_bare_model_part_reads(tmp_path):
     """A .3mf holding only the model XML (no zip), as OpenSCAD's regression data keeps it."""
-    import zipfile
-
     from solidgen.geom.primitives import cube
     from solidgen.io import load, save
 
