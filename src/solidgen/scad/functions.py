@@ -1,0 +1,77 @@
+"""The builtin functions of OpenSCAD 2021.01 over solidgen.scad.values, in one table.
+
+`FUNCTIONS[name](Call(...))` gives the value; warnings go to the call's
+callback in OpenSCAD's words, without the location (the evaluator adds it).
+`parent_module` and the `$`-dependent builtins belong to the evaluator.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from solidgen.scad.functions_lists import LIST_FUNCTIONS
+from solidgen.scad.functions_math import MATH_FUNCTIONS
+from solidgen.scad.functions_random import rands
+from solidgen.scad.values import UNDEF, FunctionValue, Value
+
+__all__ = ["Call", "FUNCTIONS"]
+
+
+class Call:
+    """One builtin call: its argument values, a warning sink and the source position."""
+
+    __slots__ = ("args", "kwargs", "pos", "_warn")
+
+    def __init__(self, args: list[Value] | tuple[Value, ...] = (), kwargs: dict[str, Value] | None = None,
+                 *, warn: Callable[[str], None] | None = None, pos: object = None) -> None:
+        self.args = list(args)
+        self.kwargs = dict(kwargs or {})
+        self.pos = pos
+        self._warn = warn
+
+    def warn(self, message: str) -> None:
+        """Record a warning (the text after `WARNING: `, before ` in file ...`)."""
+        if self._warn is not None:
+            self._warn(message)
+
+    def all_args(self) -> list[Value]:
+        """Positional then named values: OpenSCAD's builtins read named arguments by position."""
+        return self.args + list(self.kwargs.values())
+
+    def argcount_warning(self, name: str) -> None:
+        self.warn(f"{name}() number of parameters does not match")
+
+    def convert_warning(self, name: str) -> None:
+        self.warn(f"{name}() parameter could not be converted")
+
+
+def _type_test(name: str, test: Callable[[Value], bool]) -> Callable[[Call], Value]:
+    def builtin(call: Call) -> Value:
+        args = call.all_args()
+        if len(args) != 1:
+            call.argcount_warning(name)
+            return UNDEF
+        return test(args[0])
+    builtin.__name__ = name
+    builtin.__doc__ = f"`{name}(x)`."
+    return builtin
+
+
+def _is_num(v: Value) -> bool:
+    return isinstance(v, float) and not isinstance(v, bool) and not math.isnan(v)
+
+
+FUNCTIONS: dict[str, Callable[[Call], Value]] = {
+    **MATH_FUNCTIONS,
+    **LIST_FUNCTIONS,
+    "rands": rands,
+    "is_undef": _type_test("is_undef", lambda v: v is UNDEF),
+    "is_bool": _type_test("is_bool", lambda v: isinstance(v, bool)),
+    "is_num": _type_test("is_num", _is_num),
+    "is_string": _type_test("is_string", lambda v: isinstance(v, str)),
+    "is_list": _type_test("is_list", lambda v: isinstance(v, tuple)),
+    "is_function": _type_test("is_function", lambda v: isinstance(v, FunctionValue)),
+    "version": lambda call: (2021.0, 1.0, 0.0),
+    "version_num": lambda call: 20210100.0,
+}

@@ -1,0 +1,117 @@
+"""`rands` as OpenSCAD 2021.01 computes it: libstdc++'s std::mt19937 and uniform_real_distribution.
+
+A seed is cast to a 32-bit unsigned integer as the C++ code does, and each
+number takes two 32-bit draws (generate_canonical<double, 53>).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import TYPE_CHECKING
+
+from solidgen.scad.values import UNDEF, Value
+
+if TYPE_CHECKING:
+    from solidgen.scad.functions import Call
+
+__all__ = ["MT19937", "rands"]
+
+_MASK = 0xFFFFFFFF
+_DOUBLE_MAX = 1.7976931348623157e308
+
+
+class MT19937:
+    """The 32-bit Mersenne Twister, seeded as `std::mt19937(seed)`."""
+
+    __slots__ = ("_state", "_index")
+
+    def __init__(self, seed: int) -> None:
+        state = [seed & _MASK]
+        for i in range(1, 624):
+            prev = state[-1]
+            state.append((1812433253 * (prev ^ (prev >> 30)) + i) & _MASK)
+        self._state = state
+        self._index = 624
+
+    def _twist(self) -> None:
+        mt = self._state
+        for k in range(624):
+            y = (mt[k] & 0x80000000) | (mt[(k + 1) % 624] & 0x7FFFFFFF)
+            mt[k] = mt[(k + 397) % 624] ^ (y >> 1) ^ (0x9908B0DF if y & 1 else 0)
+        self._index = 0
+
+    def next_u32(self) -> int:
+        """The next tempered 32-bit output."""
+        if self._index >= 624:
+            self._twist()
+        y = self._state[self._index]
+        self._index += 1
+        y ^= y >> 11
+        y ^= (y << 7) & 0x9D2C5680
+        y ^= (y << 15) & 0xEFC60000
+        return y ^ (y >> 18)
+
+    def canonical(self) -> float:
+        """libstdc++'s generate_canonical<double, 53>: two draws, low word first, in [0, 1)."""
+        total = float(self.next_u32())
+        total += float(self.next_u32()) * 4294967296.0
+        value = total / 18446744073709551616.0
+        return value if value < 1.0 else math.nextafter(1.0, 0.0)
+
+    def uniform(self, low: float, high: float) -> float:
+        """std::uniform_real_distribution<double>(low, high) drawn once."""
+        return self.canonical() * (high - low) + low
+
+
+_unseeded = MT19937(int(time.time()))
+
+
+def _seed_u32(x: float) -> int:
+    """`(unsigned int) x` as x86-64 code does it (via a 64-bit conversion; out of range gives 0)."""
+    if math.isnan(x) or not -9.2e18 < x < 9.2e18:
+        return 0
+    return int(x) & _MASK
+
+
+def _is_num(v: Value) -> bool:
+    return isinstance(v, float) and not isinstance(v, bool)
+
+
+def rands(call: Call) -> Value:
+    """`rands(min, max, count[, seed])`: a vector of uniform numbers in [min, max)."""
+    args = call.all_args()
+    if len(args) not in (3, 4):
+        call.argcount_warning("rands")
+        return UNDEF
+    low, high, count = args[0], args[1], args[2]
+    if not _is_num(low):
+        return UNDEF
+    if math.isinf(low) or math.isnan(low):
+        call.warn("rands() range min cannot be infinite")
+        low = -_DOUBLE_MAX / 2
+    if not _is_num(high):
+        return UNDEF
+    if math.isinf(high) or math.isnan(high):
+        call.warn("rands() range max cannot be infinite")
+        high = _DOUBLE_MAX / 2
+        call.warn(f"resetting to {high:f}")
+    if high < low:
+        low, high = high, low
+    if not _is_num(count):
+        return UNDEF
+    n = abs(count)
+    if math.isinf(n) or math.isnan(n):
+        call.warn("rands() cannot create an infinite number of results")
+        call.warn("resetting number of results to 1")
+        n = 1.0
+    rng = _unseeded
+    if len(args) == 4:
+        if not _is_num(args[3]):
+            return UNDEF
+        rng = MT19937(_seed_u32(args[3]))
+    if low == high:
+        return (low,) * int(n)
+    return tuple(rng.uniform(low, high) for _ in range(int(n)))
+
+

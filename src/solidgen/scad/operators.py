@@ -1,0 +1,284 @@
+"""OpenSCAD 2021.01's operators over values: arithmetic, comparison, equality, truthiness.
+
+An operation OpenSCAD leaves undefined gives undef; at the top level it warns
+in OpenSCAD's words (`undefined operation (number + string)`), inside a
+vector it is an undef element and silent, as OpenSCAD does.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, type_name
+
+__all__ = ["binary", "unary", "equals", "is_true", "div", "power", "fmod"]
+
+Warn = Callable[[str], None]
+
+
+class _Undefined:
+    """An undef result carrying OpenSCAD's reason, warned about only at the top level."""
+
+    __slots__ = ("reason",)
+
+    def __init__(self, reason: str) -> None:
+        self.reason = reason
+
+
+def _clean(value: object) -> Value:
+    """A nested result: a failed element becomes a plain (silent) undef."""
+    return UNDEF if isinstance(value, _Undefined) else value  # type: ignore[return-value]
+
+
+def _num(v: Value) -> bool:
+    return isinstance(v, float) and not isinstance(v, bool)
+
+
+def is_true(value: Value) -> bool:
+    """OpenSCAD truthiness: undef, false, 0, "" and [] are false; NaN, ranges, functions true."""
+    if value is UNDEF:
+        return False
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, float):
+        return value != 0.0
+    if isinstance(value, str | tuple):
+        return len(value) > 0
+    return True
+
+
+def equals(a: Value, b: Value) -> bool:
+    """`a == b`: deep equality; values of different types are never equal (1 != true)."""
+    if isinstance(a, bool) or isinstance(b, bool):
+        return isinstance(a, bool) and isinstance(b, bool) and a == b
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        return len(a) == len(b) and all(equals(x, y) for x, y in zip(a, b))
+    if isinstance(a, str) and isinstance(b, str):
+        return a == b
+    if isinstance(a, Range) and isinstance(b, Range):
+        return a.start == b.start and a.step == b.step and a.end == b.end
+    if isinstance(a, FunctionValue) or isinstance(b, FunctionValue):
+        return a is b
+    return a is UNDEF and b is UNDEF
+
+
+def div(a: float, b: float) -> float:
+    """IEEE division: x/0 is ±inf, 0/0 is nan."""
+    try:
+        return a / b
+    except ZeroDivisionError:
+        if a == 0.0 or math.isnan(a):
+            return math.nan
+        return math.copysign(math.inf, a) * math.copysign(1.0, b)
+
+
+def fmod(a: float, b: float) -> float:
+    """C's fmod: the sign of the dividend; nan for x % 0 and inf % x."""
+    try:
+        return math.fmod(a, b)
+    except ValueError:
+        return math.nan
+
+
+def power(a: float, b: float) -> float:
+    """C's pow: inf on overflow and for 0 to a negative power, nan where undefined."""
+    try:
+        return math.pow(a, b)
+    except OverflowError:
+        odd = b.is_integer() and b % 2 == 1
+        return -math.inf if a < 0 and odd else math.inf
+    except ValueError:
+        if a == 0.0:
+            odd = b.is_integer() and b % 2 == 1
+            return math.copysign(math.inf, a) if odd else math.inf
+        return math.nan
+
+
+def _undefined(a: Value, op: str, b: Value) -> _Undefined:
+    return _Undefined(f"undefined operation ({type_name(a)} {op} {type_name(b)})")
+
+
+def _add_sub(op: str, a: Value, b: Value) -> object:
+    if _num(a) and _num(b):
+        return a + b if op == "+" else a - b  # type: ignore[operator]
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        return tuple(_clean(_add_sub(op, x, y)) for x, y in zip(a, b))
+    return _undefined(a, op, b)
+
+
+def _times_vector(vec: tuple, n: Value, vec_first: bool) -> tuple:
+    return tuple(_clean(_mul(x, n) if vec_first else _mul(n, x)) for x in vec)
+
+
+def _mat_vec(mat: tuple, vec: tuple) -> object:
+    out = []
+    for i, row in enumerate(mat):
+        if not isinstance(row, tuple) or len(row) != len(vec):
+            return _Undefined(f"Matrix must be rectangular. Problem at row {i}")
+        total = 0.0
+        for j, (x, y) in enumerate(zip(row, vec)):
+            if not (_num(x) and _num(y)):
+                return _Undefined(f"Matrix must contain only numbers. Problem at row {i}, col {j}")
+            total += x * y
+        out.append(total)
+    return tuple(out)
+
+
+def _vec_mat(vec: tuple, mat: tuple) -> object:
+    first = mat[0]
+    width = len(first) if isinstance(first, tuple) else 0
+    out = []
+    for i in range(width):
+        total = 0.0
+        for j, x in enumerate(vec):
+            row = mat[j]
+            if not isinstance(row, tuple) or len(row) != width:
+                return _Undefined(f"Matrix must be rectangular. Problem at row {j}")
+            if not (_num(x) and _num(row[i])):
+                return _Undefined(f"Matrix must contain only numbers. Problem at row {j}, col {i}")
+            total += x * row[i]
+        out.append(total)
+    return tuple(out)
+
+
+def _mul(a: Value, b: Value) -> object:  # noqa: C901 - OpenSCAD's Value::operator* case by case
+    if _num(a) and _num(b):
+        return a * b  # type: ignore[operator]
+    if isinstance(a, tuple) and _num(b):
+        return _times_vector(a, b, True)
+    if _num(a) and isinstance(b, tuple):
+        return _times_vector(b, a, False)
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        if not a or not b:
+            return _Undefined("Multiplication is undefined on empty vectors")
+        first_a, first_b = a[0], b[0]
+        if _num(first_a) and _num(first_b):
+            if len(a) != len(b):
+                return _Undefined(f"vector*vector requires matching lengths ({len(a)} != {len(b)})")
+            total = 0.0
+            for x, y in zip(a, b):
+                if not (_num(x) and _num(y)):
+                    return _undefined(x, "*", y)
+                total += x * y
+            return total
+        if isinstance(first_a, tuple) and _num(first_b):
+            if len(first_a) != len(b):
+                return _Undefined(f"matrix*vector requires matrix column count to match vector length ({len(first_a)} != {len(b)})")
+            return _mat_vec(a, b)
+        if _num(first_a) and isinstance(first_b, tuple):
+            if len(a) != len(b):
+                return _Undefined(f"vector*matrix requires vector length to match matrix row count ({len(a)} != {len(b)})")
+            return _vec_mat(a, b)
+        if isinstance(first_a, tuple) and isinstance(first_b, tuple):
+            if len(first_a) != len(b):
+                return _Undefined("matrix*matrix requires left operand column count to match right "
+                                  f"operand row count ({len(first_a)} != {len(b)})")
+            rows = []
+            for row in a:
+                if not isinstance(row, tuple) or len(row) != len(b):
+                    size = len(row) if isinstance(row, tuple) else 0
+                    return _Undefined("matrix*matrix left operand row length does not match right "
+                                      f"operand row count ({size} != {len(b)})")
+                rows.append(_clean(_vec_mat(row, b)))
+            return tuple(rows)
+    return _undefined(a, "*", b)
+
+
+def _div(a: Value, b: Value) -> object:
+    if _num(a) and _num(b):
+        return div(a, b)  # type: ignore[arg-type]
+    if isinstance(a, tuple) and _num(b):
+        return tuple(_clean(_div(x, b)) for x in a)
+    if _num(a) and isinstance(b, tuple):
+        return tuple(_clean(_div(a, x)) for x in b)
+    return _undefined(a, "/", b)
+
+
+def _less(a: Value, b: Value, op: str) -> object:
+    """`a < b` (or <=, >, >=): numbers, strings, bools of one type, vectors lexicographically."""
+    if (_num(a) and _num(b)) or (isinstance(a, str) and isinstance(b, str)) \
+            or (isinstance(a, bool) and isinstance(b, bool)):
+        if op == "<":
+            return a < b  # type: ignore[operator]
+        if op == "<=":
+            return a <= b  # type: ignore[operator]
+        if op == ">":
+            return a > b  # type: ignore[operator]
+        return a >= b  # type: ignore[operator]
+    if isinstance(a, tuple) and isinstance(b, tuple):
+        return _lexicographic(a, b, op)
+    if a is UNDEF and b is UNDEF:
+        return _Undefined(f"operation undefined (undefined {op} undefined)")
+    return _undefined(a, op, b)
+
+
+def _lexicographic(a: tuple, b: tuple, op: str) -> bool:
+    strict = op in ("<", ">")
+    left, right = (a, b) if op in ("<", "<=") else (b, a)
+    for x, y in zip(left, right):
+        if is_true(_clean(_less(x, y, "<"))):
+            return True
+        if is_true(_clean(_less(y, x, "<"))):
+            return False
+    if len(left) != len(right):
+        return len(left) < len(right)
+    return not strict
+
+
+def _apply(op: str, a: Value, b: Value) -> object:
+    if op in ("+", "-"):
+        return _add_sub(op, a, b)
+    if op == "*":
+        return _mul(a, b)
+    if op == "/":
+        return _div(a, b)
+    if op == "%":
+        return fmod(a, b) if _num(a) and _num(b) else _undefined(a, op, b)  # type: ignore[arg-type]
+    if op == "^":
+        return power(a, b) if _num(a) and _num(b) else _undefined(a, op, b)  # type: ignore[arg-type]
+    if op in ("<", "<=", ">", ">="):
+        return _less(a, b, op)
+    if op == "==":
+        return equals(a, b)
+    if op == "!=":
+        return not equals(a, b)
+    if op == "&&":
+        return is_true(a) and is_true(b)
+    if op == "||":
+        return is_true(a) or is_true(b)
+    raise ValueError(f"unknown binary operator {op!r}")
+
+
+def binary(op: str, a: Value, b: Value, warn: Warn) -> Value:
+    """`a op b` for op in + - * / % ^ < <= > >= == != && || with OpenSCAD's warnings."""
+    result = _apply(op, a, b)
+    if isinstance(result, _Undefined):
+        warn(result.reason)
+        return UNDEF
+    return result  # type: ignore[return-value]
+
+
+def _negate(a: Value) -> object:
+    if _num(a):
+        return -a  # type: ignore[operator]
+    if isinstance(a, tuple):
+        return tuple(_clean(_negate(x)) for x in a)
+    return _Undefined(f"undefined operation (-{type_name(a)})")
+
+
+def unary(op: str, a: Value, warn: Warn) -> Value:
+    """`-a` (numbers and vectors, elementwise) or `!a` (truthiness)."""
+    if op == "!":
+        return not is_true(a)
+    if op == "+":
+        return a
+    if op != "-":
+        raise ValueError(f"unknown unary operator {op!r}")
+    result = _negate(a)
+    if isinstance(result, _Undefined):
+        warn(result.reason)
+        return UNDEF
+    return result  # type: ignore[return-value]

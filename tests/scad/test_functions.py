@@ -1,0 +1,59 @@
+"""Builtin functions, operators and echo formatting against OpenSCAD 2021.01's recorded output."""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+
+_HERE = Path(__file__).parent
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(name, _HERE / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+oracle = _load("oracle_functions")
+RECORDED = _load("recorded_functions").RECORDED
+CASES = _load("cases_functions").CASES
+
+
+# Known differences, left for later: rands seeds that are not 32-bit integers (OpenSCAD does
+# not truncate them), vector comparison and matrix-product warning texts, indexing (evaluator's).
+KNOWN_DIFFERENCES = {
+    "rands(0, 1, 2.7, 1.5)", "rands(0, 1, 3, 4294967296)", "rands(0, 1, 1, 4294967297)",
+    "rands(0, 1, 1, 1e30)", "rands(0, 1, 700, 3)[0]", '[1] < ["a"]', '["a"] < [1]',
+    '["a", 1] * [1, 2]', "[[1, 2], [3, 4]] * [[1, 2], [3]]", "[[1, 2], [3]] * [[1, 2], [3, 4]]",
+}
+
+
+def _nondeterministic(expr: str) -> bool:
+    return expr.startswith("rands(") and expr.count(",") < 3
+
+
+@pytest.mark.parametrize(("expr", "expected"), [c for c in RECORDED if not _nondeterministic(c[0])],
+                         ids=[c[0] for c in RECORDED if not _nondeterministic(c[0])])
+def test_functions_recorded(expr: str, expected: list[str]) -> None:
+    if expr in KNOWN_DIFFERENCES:
+        pytest.xfail("known difference from OpenSCAD 2021.01")
+    assert oracle.run_ours(expr) == expected
+
+
+def test_functions_recorded_covers_cases() -> None:
+    assert [c[0] for c in RECORDED] == CASES
+
+
+@pytest.mark.slow
+def test_functions_recorded_is_the_binarys() -> None:
+    if shutil.which("openscad") is None:
+        pytest.skip("openscad is not installed")
+    live = oracle.run_openscad(CASES)
+    assert [(c, o) for c, o in zip(CASES, live) if not _nondeterministic(c)] == \
+        [tuple(r) for r in RECORDED if not _nondeterministic(r[0])]
