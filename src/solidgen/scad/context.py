@@ -1,0 +1,95 @@
+"""Scopes of the OpenSCAD evaluator: lexical variables, functions and modules; `$special` names dynamic."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from solidgen.scad import ast
+from solidgen.scad.values import UNDEF, Value
+
+MISSING: Any = object()
+
+# the $ variables OpenSCAD 2021.01 defines before a file runs (render mode: $preview false)
+SPECIAL_DEFAULTS: dict[str, Value] = {
+    "$fn": 0.0, "$fa": 12.0, "$fs": 2.0, "$t": 0.0, "$preview": False,
+    "$vpr": (55.0, 0.0, 25.0), "$vpt": (0.0, 0.0, 0.0), "$vpd": 140.0, "$vpf": 22.5,
+}
+
+
+@dataclass(eq=False, slots=True)
+class UserModule:
+    """A module definition with the scope it was defined in."""
+
+    definition: ast.ModuleDef
+    scope: Scope
+
+
+@dataclass(eq=False, slots=True)
+class UserFunction:
+    """A function definition with the scope it was defined in."""
+
+    definition: ast.FunctionDef
+    scope: Scope
+
+
+@dataclass(eq=False, slots=True)
+class Scope:
+    """One scope. Plain names resolve through `parent` (lexical); `$names` through
+    `caller` where this scope is a call frame, else through `parent` (dynamic)."""
+
+    parent: Scope | None = None
+    caller: Scope | None = None
+    vars: dict[str, Value] = field(default_factory=dict)
+    functions: dict[str, UserFunction] = field(default_factory=dict)
+    modules: dict[str, UserModule] = field(default_factory=dict)
+    children: Any = None  # for a module's frame: (statements, call-site scope)
+
+    def lookup(self, name: str) -> Value:
+        """The variable's value, or MISSING when no scope defines it."""
+        scope: Scope | None = self
+        if name.startswith("$"):
+            while scope is not None:
+                value = scope.vars.get(name, MISSING)
+                if value is not MISSING:
+                    return value
+                scope = scope.caller if scope.caller is not None else scope.parent
+            return MISSING
+        while scope is not None:
+            value = scope.vars.get(name, MISSING)
+            if value is not MISSING:
+                return value
+            scope = scope.parent
+        return MISSING
+
+    def special(self, name: str) -> Value:
+        """A `$name` from the dynamic scope (undef when unset)."""
+        value = self.lookup(name)
+        return UNDEF if value is MISSING else value
+
+    def function(self, name: str) -> UserFunction | None:
+        scope: Scope | None = self
+        while scope is not None:
+            found = scope.functions.get(name)
+            if found is not None:
+                return found
+            scope = scope.parent
+        return None
+
+    def module(self, name: str) -> UserModule | None:
+        scope: Scope | None = self
+        while scope is not None:
+            found = scope.modules.get(name)
+            if found is not None:
+                return found
+            scope = scope.parent
+        return None
+
+    def frame(self) -> Scope | None:
+        """The lexically enclosing module frame (the one `children()` refers to)."""
+        scope: Scope | None = self
+        while scope is not None:
+            if scope.children is not None:
+                return scope
+            scope = scope.parent
+        return None

@@ -1,0 +1,337 @@
+"""OpenSCAD's builtin modules as solidgen.api calls: OpenSCAD's parameter names, conversions and warnings.
+
+Control flow (for, if, let, echo, assert, children, intersection_for) is the
+evaluator's; every other builtin module only makes a node here.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from solidgen import api
+from solidgen.csg import nodes as N
+from solidgen.errors import InvalidArgument, SolidgenError
+from solidgen.scad.values import UNDEF, Value
+
+
+@dataclass
+class BuiltinCall:
+    """One instantiation of a builtin module, its arguments evaluated and children made."""
+
+    name: str
+    args: list[Value]
+    kwargs: dict[str, Value]
+    children: tuple[N.Node, ...]
+    special: Callable[[str], Value]
+    warn: Callable[[str], None]
+    show: Callable[[Value], str] = repr
+    params: dict[str, Value] = field(default_factory=dict)
+
+    def bind(self, *names: str) -> dict[str, Value]:
+        """Positional arguments to `names` in order, then named ones ($ names left out)."""
+        bound: dict[str, Value] = dict(zip(names, self.args))
+        for key, value in self.kwargs.items():
+            if not key.startswith("$"):
+                bound[key] = value
+        self.params = bound
+        return bound
+
+
+def num(value: Value) -> float | None:
+    """The value as a finite-or-not number, or None when it is not a number."""
+    return value if isinstance(value, float) else None
+
+
+def vec(value: Value, n: int) -> tuple[float, ...] | None:
+    """A vector of exactly n numbers, or None."""
+    if isinstance(value, tuple) and len(value) == n and all(isinstance(v, float) for v in value):
+        return value
+    return None
+
+
+def _flag(value: Value) -> bool:
+    return value is True
+
+
+def _specials(call: BuiltinCall) -> dict[str, float]:
+    out = {}
+    for key, default in (("fn", 0.0), ("fa", 12.0), ("fs", 2.0)):
+        value = call.kwargs.get("$" + key, call.special("$" + key))
+        out[key] = value if isinstance(value, float) else default
+    return out
+
+
+def _size(call: BuiltinCall, value: Value, n: int, what: str) -> tuple[float, ...]:
+    if value is UNDEF:
+        return (1.0,) * n
+    if isinstance(value, float):
+        return (value,) * n
+    found = vec(value, n)
+    if found is None:
+        call.warn(f"Unable to convert {call.name}(size={call.show(value)}, ...) parameter to a number or a {what} of numbers")
+        return (1.0,) * n
+    return found
+
+
+def cube(call: BuiltinCall) -> N.Node:
+    p = call.bind("size", "center")
+    return api.cube(_size(call, p.get("size", UNDEF), 3, "vec3"), _flag(p.get("center")))
+
+
+def square(call: BuiltinCall) -> N.Node:
+    p = call.bind("size", "center")
+    return api.square(_size(call, p.get("size", UNDEF), 2, "vec2"), _flag(p.get("center")))
+
+
+def _radius(p: dict[str, Value], r: str, d: str) -> float | None:
+    dv = num(p.get(d, UNDEF))
+    if dv is not None:
+        return dv / 2
+    return num(p.get(r, UNDEF))
+
+
+def sphere(call: BuiltinCall) -> N.Node:
+    p = call.bind("r")
+    r = _radius(p, "r", "d")
+    return api.sphere(1.0 if r is None else r, **_specials(call))
+
+
+def circle(call: BuiltinCall) -> N.Node:
+    p = call.bind("r")
+    r = _radius(p, "r", "d")
+    return api.circle(1.0 if r is None else r, **_specials(call))
+
+
+def cylinder(call: BuiltinCall) -> N.Node:
+    p = call.bind("h", "r1", "r2", "center")
+    h = num(p.get("h", UNDEF))
+    base = _radius(p, "r", "d")
+    base = 1.0 if base is None else base
+    r1, r2 = _radius(p, "r1", "d1"), _radius(p, "r2", "d2")
+    return api.cylinder(1.0 if h is None else h, base if r1 is None else r1, base if r2 is None else r2,
+                        _flag(p.get("center")), **_specials(call))
+
+
+def _points(value: Value, n: int) -> tuple[tuple[float, ...], ...] | None:
+    if not isinstance(value, tuple):
+        return None
+    out = []
+    for p in value:
+        if not isinstance(p, tuple) or len(p) < n or not all(isinstance(x, float) for x in p[:n]):
+            return None
+        out.append(p[:n])
+    return tuple(out)
+
+
+def _index_lists(value: Value) -> tuple[tuple[int, ...], ...] | None:
+    if not isinstance(value, tuple):
+        return None
+    out = []
+    for face in value:
+        if not isinstance(face, tuple) or not all(isinstance(i, float) for i in face):
+            return None
+        out.append(tuple(int(i) for i in face))
+    return tuple(out)
+
+
+def _convexity(value: Value, default: int = 1) -> int:
+    return int(value) if isinstance(value, float) and math.isfinite(value) and value >= 1 else default
+
+
+def polyhedron(call: BuiltinCall) -> N.Node | None:
+    p = call.bind("points", "faces", "convexity")
+    points = _points(p.get("points", UNDEF), 3)
+    faces_value = p.get("faces", UNDEF)
+    if faces_value is UNDEF and "triangles" in p:
+        call.warn("polyhedron(triangles=[]) will be removed in future releases. Use polyhedron(faces=[]) instead.")
+        faces_value = p["triangles"]
+    faces = _index_lists(faces_value)
+    if points is None:
+        call.warn(f"Unable to convert points = {call.show(p.get('points', UNDEF))} to a vector of coordinates")
+        return None
+    return api.polyhedron(points, faces or (), convexity=_convexity(p.get("convexity", UNDEF)))
+
+
+def polygon(call: BuiltinCall) -> N.Node | None:
+    p = call.bind("points", "paths", "convexity")
+    points = _points(p.get("points", UNDEF), 2)
+    if points is None:
+        call.warn("Unable to convert points parameter to a vector of coordinates")
+        return None
+    paths = _index_lists(p.get("paths", UNDEF))
+    return api.polygon(points, paths, convexity=_convexity(p.get("convexity", UNDEF)))
+
+
+def _group(call: BuiltinCall) -> N.Node:
+    return api.group(call.children)
+
+
+def _op(make: Callable[..., N.Node]) -> Callable[[BuiltinCall], N.Node]:
+    return lambda call: make(call.children)
+
+
+def translate(call: BuiltinCall) -> N.Node:
+    v = call.bind("v").get("v", UNDEF)
+    found = vec(v, 3) or ((vec(v, 2) or ()) and vec(v, 2) + (0.0,))
+    if not found:
+        if v is not UNDEF:
+            call.warn(f"Unable to convert translate({call.show(v)}) parameter to a vec3 or vec2 of numbers")
+        found = (0.0, 0.0, 0.0)
+    return api.translate(found, call.children)
+
+
+def rotate(call: BuiltinCall) -> N.Node:
+    p = call.bind("a", "v")
+    a, v = p.get("a", UNDEF), p.get("v", UNDEF)
+    if isinstance(a, tuple):
+        angles = [x if isinstance(x, float) else 0.0 for x in a[:3]] + [0.0] * (3 - min(len(a), 3))
+        return api.rotate(angles, call.children)
+    if isinstance(a, float):
+        axis = vec(v, 3)
+        return api.rotate(a, call.children, v=axis if axis is not None else (0.0, 0.0, 1.0))
+    if call.args or call.kwargs:
+        call.warn(f"Problem converting rotate(a={call.show(a)}) parameter")
+    return api.rotate(0.0, call.children)
+
+
+def scale(call: BuiltinCall) -> N.Node:
+    v = call.bind("v").get("v", UNDEF)
+    if isinstance(v, float):
+        factors = (v, v, v)
+    elif vec(v, 3) is not None:
+        factors = v
+    elif vec(v, 2) is not None:
+        factors = v + (1.0,)
+    else:
+        factors = (1.0, 1.0, 1.0)
+    return api.scale(factors, call.children)
+
+
+def mirror(call: BuiltinCall) -> N.Node:
+    v = call.bind("v").get("v", UNDEF)
+    normal = vec(v, 3) or ((vec(v, 2) or ()) and vec(v, 2) + (0.0,)) or (1.0, 0.0, 0.0)
+    if not any(normal):
+        return api.multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]], call.children)
+    return api.mirror(normal, call.children)
+
+
+def multmatrix(call: BuiltinCall) -> N.Node:
+    m = call.bind("m").get("m", UNDEF)
+    rows = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+    if isinstance(m, tuple):
+        for i, row in enumerate(m[:4]):
+            if isinstance(row, tuple):
+                for j, x in enumerate(row[:4]):
+                    if isinstance(x, float):
+                        rows[i][j] = x
+    return api.multmatrix(rows, call.children)
+
+
+def color(call: BuiltinCall) -> N.Node:
+    p = call.bind("c", "alpha")
+    c, alpha = p.get("c", UNDEF), p.get("alpha", UNDEF)
+    alpha_value = alpha if isinstance(alpha, float) else None
+    try:
+        if isinstance(c, str):
+            return api.color(c, call.children, alpha=alpha_value)
+        if isinstance(c, tuple) and all(isinstance(x, float) for x in c) and len(c) in (3, 4):
+            rgba = c if len(c) == 4 and alpha_value is None else c[:3] + (1.0 if alpha_value is None else alpha_value,)
+            return api.color(rgba, call.children)
+    except InvalidArgument:
+        call.warn(f"Unable to parse color \"{c}\"")
+    return N.Color(rgba=(-1.0, -1.0, -1.0, 1.0 if alpha_value is None else alpha_value), children=call.children)
+
+
+def resize(call: BuiltinCall) -> N.Node:
+    p = call.bind("newsize", "auto", "convexity")
+    size = p.get("newsize", UNDEF)
+    if isinstance(size, float):
+        newsize = (size,) * 3
+    elif isinstance(size, tuple):
+        newsize = tuple((x if isinstance(x, float) else 0.0) for x in size[:3]) + (0.0,) * (3 - min(len(size), 3))
+    else:
+        newsize = (0.0, 0.0, 0.0)
+    auto = p.get("auto", UNDEF)
+    flags = (tuple(_flag(x) for x in auto[:3]) + (False,) * 3)[:3] if isinstance(auto, tuple) else (_flag(auto),) * 3
+    node = api.resize(newsize, call.children, auto=flags)
+    return N.Resize(newsize=node.newsize, auto=node.auto, convexity=_convexity(p.get("convexity", UNDEF), 0),
+                    children=node.children)
+
+
+def linear_extrude(call: BuiltinCall) -> N.Node:
+    p = call.bind("height", "center", "convexity", "twist", "slices", "scale")
+    height = num(p.get("height", UNDEF))
+    twist = num(p.get("twist", UNDEF))
+    slices = num(p.get("slices", UNDEF))
+    s = p.get("scale", UNDEF)
+    factors = (s, s) if isinstance(s, float) else (vec(s, 2) or (1.0, 1.0))
+    sp = _specials(call)
+    return api.linear_extrude(100.0 if height is None else height, call.children, center=_flag(p.get("center")),
+                              convexity=_convexity(p.get("convexity", UNDEF)), twist=twist or 0.0,
+                              slices=None if slices is None else max(1, int(slices)), scale=factors, **sp)
+
+
+def rotate_extrude(call: BuiltinCall) -> N.Node:
+    p = call.bind("angle", "convexity")
+    angle = num(p.get("angle", UNDEF))
+    return api.rotate_extrude(call.children, angle=360.0 if angle is None else angle,
+                              convexity=_convexity(p.get("convexity", UNDEF), 2), **_specials(call))
+
+
+def offset(call: BuiltinCall) -> N.Node:
+    p = call.bind("r", "delta", "chamfer")
+    r, delta = num(p.get("r", UNDEF)), num(p.get("delta", UNDEF))
+    if r is not None:
+        return api.offset(call.children, r=r, **_specials(call))
+    return api.offset(call.children, delta=delta if delta is not None else 1.0,
+                      chamfer=_flag(p.get("chamfer")), **_specials(call))
+
+
+def projection(call: BuiltinCall) -> N.Node:
+    p = call.bind("cut", "convexity")
+    return N.Projection(cut=_flag(p.get("cut")), convexity=_convexity(p.get("convexity", UNDEF), 0),
+                        children=call.children)
+
+
+def render(call: BuiltinCall) -> N.Node:
+    return api.render(call.children, convexity=_convexity(call.bind("convexity").get("convexity", UNDEF)))
+
+
+def minkowski(call: BuiltinCall) -> N.Node:
+    return api.minkowski(call.children, convexity=_convexity(call.bind("convexity").get("convexity", UNDEF), 0))
+
+
+def _unsupported(call: BuiltinCall) -> None:
+    call.warn(f"solidgen cannot make {call.name}() yet; it is left out of the model")
+    return None
+
+
+BUILTIN_MODULES: dict[str, Callable[[BuiltinCall], N.Node | None]] = {
+    "cube": cube, "sphere": sphere, "cylinder": cylinder, "polyhedron": polyhedron,
+    "circle": circle, "square": square, "polygon": polygon,
+    "group": _group, "union": _op(api.union), "difference": _op(api.difference),
+    "intersection": _op(api.intersection), "hull": _op(api.hull), "render": render,
+    "minkowski": minkowski, "translate": translate, "rotate": rotate, "scale": scale,
+    "mirror": mirror, "multmatrix": multmatrix, "color": color, "resize": resize,
+    "linear_extrude": linear_extrude, "rotate_extrude": rotate_extrude, "offset": offset,
+    "projection": projection,
+    "text": _unsupported, "import": _unsupported, "surface": _unsupported,
+}
+
+
+def instantiate(call: BuiltinCall) -> N.Node | None:
+    """The node a builtin module call makes (None: nothing); kernel-level complaints become warnings."""
+    make = BUILTIN_MODULES[call.name]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            node = make(call)
+        except (SolidgenError, ValueError, TypeError, OverflowError) as error:
+            call.warn(f"{call.name}(): {error}")
+            node = None
+    for item in caught:
+        call.warn(str(item.message))
+    return node
