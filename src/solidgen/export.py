@@ -29,7 +29,7 @@ def save(obj: Any, path: str | Path, **options: Any) -> None:
         from solidgen.csg.dump import dump
         from solidgen.io.atomic import atomic_write
 
-        atomic_write(path, dump(obj))
+        atomic_write(path, dump(obj) + "\n")  # OpenSCAD's .csg files end with a blank line
         return
     geometry = obj.evaluate() if isinstance(obj, Node) else obj
     if suffix == ".png":

@@ -26,6 +26,13 @@ def render_model(model: Path, output: Path, defines: list[str], *, camera: str |
 
     suffix = output.suffix.lower()
     width, height = parse_imgsize(imgsize)
+    if model.suffix.lower() == ".scad" and suffix == ".csg":
+        # OpenSCAD's own .csg: the file's top-level nodes, with its # and % marks.
+        from solidgen.cli.models import run_scad
+        from solidgen.io.atomic import atomic_write
+
+        atomic_write(output, run_scad(model, parse_defines(defines)).csg() + "\n")
+        return
     value = load_model(model, parse_defines(defines))
     if suffix == ".png":
         from solidgen.render import Camera

@@ -34,7 +34,7 @@ def _root(
 
 @app.command()
 def render(
-    model: Annotated[Path, typer.Argument(help="A .py model or a mesh file (.stl .obj .off .ply .3mf .glb .amf).")],
+    model: Annotated[Path, typer.Argument(help="A .py or .scad model, or a mesh file (.stl .obj .off .ply .3mf .glb .amf).")],
     output: Annotated[Path, typer.Option("-o", "--output", help="Output file; its suffix picks the format: "
                                          ".stl .obj .off .ply .3mf .glb .png .svg .dxf .csg")],
     define: Annotated[Optional[list[str]], typer.Option("-D", help="Model parameter name=value (repeatable).")] = None,

@@ -1,4 +1,4 @@
-"""Load what the CLI is pointed at: a .py model script or a mesh file."""
+"""Load what the CLI is pointed at: a .py model script, a .scad file or a mesh file."""
 
 from __future__ import annotations
 
@@ -83,8 +83,42 @@ def run_script(path: Path, params: dict[str, object]):
     raise ModelScriptError(f"{path}: `model` is a {type(model).__name__}, not a solidgen node or solid")
 
 
+def scad_value(value: object) -> object:
+    """A `-D` value as an OpenSCAD value: numbers are doubles, lists are vectors."""
+    from solidgen.scad.values import UNDEF
+
+    if value is None:
+        return UNDEF
+    if isinstance(value, bool | str):
+        return value
+    if isinstance(value, int | float):
+        return float(value)
+    if isinstance(value, list | tuple):
+        return tuple(scad_value(v) for v in value)
+    return str(value)
+
+
+def run_scad(path: Path, params: dict[str, object]):
+    """Evaluate a .scad file as `openscad` does, printing its ECHO and WARNING lines to stderr."""
+    import sys
+
+    from solidgen.scad.evaluator import evaluate_file
+    from solidgen.scad.runtime_errors import ScadRuntimeError
+
+    defines = {name: scad_value(value) for name, value in params.items()}
+    try:
+        result = evaluate_file(path, defines=defines)
+    except ScadRuntimeError as err:
+        for line in err.log:
+            print(line, file=sys.stderr)
+        raise
+    for line in result.log:
+        print(line, file=sys.stderr)
+    return result
+
+
 def load_model(path: str | Path, params: dict[str, object] | None = None):
-    """A Node (for .py models and watertight meshes) or a Mesh (for open or messy mesh files)."""
+    """A Node (for .py and .scad models and watertight meshes) or a Mesh (for open or messy mesh files)."""
     from solidgen import io
     from solidgen.api import geometry
     from solidgen.errors import GeometryError
@@ -96,12 +130,12 @@ def load_model(path: str | Path, params: dict[str, object] | None = None):
     if suffix == ".py":
         return run_script(path, params or {})
     if suffix == ".scad":
-        raise SolidgenError(f"{path}: the OpenSCAD language front end is not part of this build yet; "
-                            "use a .py model or a mesh file")
+        return run_scad(path, params or {}).root
     if suffix in MESH_INPUTS:
         mesh = io.load(path)
         try:
             return geometry(mesh.to_solid(), source=str(path))
         except GeometryError:
             return mesh
-    raise SolidgenError(f"{path}: unknown model type {suffix!r}; expected .py or one of {', '.join(MESH_INPUTS)}")
+    raise SolidgenError(f"{path}: unknown model type {suffix!r}; expected .py, .scad or one of "
+                        f"{', '.join(MESH_INPUTS)}")
