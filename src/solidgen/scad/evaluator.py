@@ -3,12 +3,12 @@
 `evaluate_file(path)` and `evaluate_source(text)` return a `Result`. Scoping
 is OpenSCAD's: the last assignment in a scope wins and is visible from the
 scope's start; `$special` names are dynamic; include splices text, use
-imports modules and functions only.
+imports modules and functions only. Statements and module instantiation live
+here; expressions in `expressions.py`.
 """
 
 from __future__ import annotations
 
-import math
 import sys
 import threading
 from collections.abc import Callable, Iterator
@@ -20,16 +20,14 @@ from solidgen import api
 from solidgen.csg import dump as csg_dump
 from solidgen.csg import nodes as N
 from solidgen.scad import ast
-from solidgen.scad.context import MISSING, SPECIAL_DEFAULTS, Scope, UserFunction, UserModule
+from solidgen.scad.context import SPECIAL_DEFAULTS, Scope, UserModule
+from solidgen.scad.expressions import Expressions
 from solidgen.scad.loader import Loader, read_source
 from solidgen.scad.modules import BUILTIN_MODULES, BuiltinCall, instantiate
 from solidgen.scad.parser import parse
 from solidgen.scad.runtime_errors import ScadRuntimeError
-from solidgen.scad.values import UNDEF, FunctionValue, Range, Value
+from solidgen.scad.values import Range, Value
 
-MAX_DEPTH = 3000            # nested user module/function calls before "Recursion detected"
-MAX_TAIL_CALLS = 1_000_000  # tail-recursive iterations of one call
-MAX_RANGE = 10_000_000      # elements one range may expand to
 _STACK_BYTES = 512 * 1024 * 1024
 _CONTROL = {"for", "intersection_for", "let", "echo", "assert", "children"}
 
@@ -95,28 +93,12 @@ class _Body:
     uses: list[tuple[ast.Use, Path | None]]
 
 
-class _TailCall:
-    __slots__ = ("function", "args", "pos")
-
-    def __init__(self, function: UserFunction, args: tuple[ast.Argument, ...], pos: ast.Pos) -> None:
-        self.function, self.args, self.pos = function, args, pos
-
-
-def _ops() -> Any:
-    from solidgen.scad import operators
-    return operators
-
-
-def _format() -> Any:
-    from solidgen.scad import format as fmt
-    return fmt
-
-
-class Evaluator:
+class Evaluator(Expressions):
     """One run: the loader, the output lines, the module stack and the call depth."""
 
     def __init__(self, loader: Loader, main_dir: Path | None, defines: dict[str, Value],
                  preview: bool = False) -> None:
+        super().__init__()
         self.preview = preview
         self.loader = loader
         self.main_dir = main_dir
@@ -127,39 +109,6 @@ class Evaluator:
         self.root_nodes: list[N.Node] | None = None
         self._bodies: dict[int, tuple[tuple, _Body]] = {}
         self._used: dict[Path, Scope] = {}
-        self._fmt = _format()
-        self._ops = _ops()
-
-    # ------------------------------------------------------------------ messages
-
-    def where(self, pos: ast.Pos | None) -> str:
-        if pos is None or not pos[1]:
-            return ""
-        return f" in file {self.display(pos[0])}, line {pos[1]}"
-
-    def display(self, filename: str) -> str:
-        path = Path(filename)
-        if self.main_dir is None or not path.is_absolute():
-            return filename
-        try:
-            import os
-            return os.path.relpath(path, self.main_dir)
-        except ValueError:
-            return filename
-
-    def warn(self, message: str, pos: ast.Pos | None) -> None:
-        self.result.log.append(f"WARNING: {message}{self.where(pos)}")
-
-    def warner(self, pos: ast.Pos | None) -> Callable[[str], None]:
-        return lambda message: self.warn(message, pos)
-
-    def error(self, reason: str, pos: ast.Pos) -> ScadRuntimeError:
-        source_line = None
-        try:
-            source_line = read_source(Path(pos[0])).split("\n")[pos[1] - 1]
-        except (OSError, IndexError):
-            pass
-        return ScadRuntimeError(reason, self.display(pos[0]), pos[1], pos[2], source_line)
 
     # ------------------------------------------------------------------ bodies
 
@@ -311,41 +260,6 @@ class Evaluator:
         self.warn(f"Ignoring unknown module '{call.name}'", call.pos)
         return []
 
-    def arguments(self, args: tuple[ast.Argument, ...], scope: Scope) -> tuple[list[Value], dict[str, Value]]:
-        positional: list[Value] = []
-        named: dict[str, Value] = {}
-        for arg in args:
-            value = self.expr(arg.value, scope)
-            if arg.name is None:
-                positional.append(value)
-            else:
-                named[arg.name] = value
-        return positional, named
-
-    def bind(self, params: tuple, args: tuple[ast.Argument, ...], caller: Scope, frame: Scope,
-             pos: ast.Pos) -> None:
-        """Bind call arguments to parameters in `frame` as OpenSCAD does, with its warnings."""
-        positional, named = self.arguments(args, caller)
-        names = [p[0] if isinstance(p, tuple) else p.name for p in params]
-        if len(positional) > len(names):
-            self.warn("Too many unnamed arguments supplied", pos)
-        for name, value in zip(names, positional):
-            frame.vars[name] = value
-        for name, value in named.items():
-            if name not in names and not name.startswith("$"):
-                self.warn(f"variable {name} not specified as parameter", pos)
-            frame.vars[name] = value
-        for p in params:
-            name, default = (p if isinstance(p, tuple) else (p.name, p.default))
-            if name not in frame.vars:
-                frame.vars[name] = UNDEF if default is None else self.expr(default, frame)
-
-    def enter(self, kind: str, name: str, pos: ast.Pos) -> None:
-        self.depth += 1
-        if self.depth > MAX_DEPTH:
-            self.depth = 0
-            raise self.error(f"Recursion detected calling {kind} '{name}'", pos)
-
     def user_module(self, user: UserModule, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         definition = user.definition
         frame = Scope(parent=user.scope, caller=scope, children=(call.children, scope, call.pos))
@@ -429,263 +343,6 @@ class Evaluator:
             return nodes
         return [api.group(nodes)]
 
-    def loop_scopes(self, args: tuple[ast.Argument, ...], scope: Scope, pos: ast.Pos) -> Iterator[Scope]:
-        """One scope per iteration; several variables nest, the first outermost."""
-        if not args:
-            yield Scope(parent=scope)
-            return
-        first, rest = args[0], args[1:]
-        for value in self.iterate(self.expr(first.value, scope), pos):
-            inner = Scope(parent=scope)
-            if first.name is not None:
-                inner.vars[first.name] = value
-            if rest:
-                yield from self.loop_scopes(rest, inner, pos)
-            else:
-                yield inner
-
-    def iterate(self, value: Value, pos: ast.Pos) -> Iterator[Value]:
-        if isinstance(value, Range):
-            return iter(self.range_values(value, pos))
-        if isinstance(value, tuple):
-            return iter(value)
-        if isinstance(value, str):
-            return iter(tuple(value))
-        return iter((value,))
-
-    def range_values(self, r: Range, pos: ast.Pos) -> list[float]:
-        if r.step == 0 or math.isnan(r.step) or (r.end - r.start) / r.step < 0 \
-                or any(math.isinf(x) for x in (r.start, r.step, r.end)):
-            return []
-        n = math.floor((r.end - r.start) / r.step) + 1
-        if n > MAX_RANGE:
-            self.warn(f"Bad range parameter in for statement: too many elements ({n}).", pos)
-            return []
-        return [r.start + i * r.step for i in range(n)]
-
-    def echo(self, args: tuple[ast.Argument, ...], scope: Scope) -> None:
-        items = [(a.name, self.expr(a.value, scope)) for a in args]
-        self.result.log.append(self._fmt.echo_line(items))
-
-    def check_assert(self, args: tuple[ast.Argument, ...], scope: Scope, pos: ast.Pos) -> None:
-        if not args:
-            return
-        if self._ops.is_true(self.expr(args[0].value, scope)):
-            return
-        reason = f"Assertion '{self._fmt.expr_text(args[0].value)}' failed"
-        if len(args) > 1:
-            reason += f": {self._fmt.echo_repr(self.expr(args[1].value, scope))}"
-        raise self.error(reason, pos)
-
-    # ------------------------------------------------------------------ expressions
-
-    def expr(self, e: Any, scope: Scope) -> Value:
-        return _EXPR[type(e)](self, e, scope)
-
-    def _number(self, e: ast.Number, scope: Scope) -> Value:
-        return float(e.value)
-
-    def _literal(self, e: Any, scope: Scope) -> Value:
-        return e.value
-
-    def _undef(self, e: ast.Undef, scope: Scope) -> Value:
-        return UNDEF
-
-    def _var(self, e: ast.Var, scope: Scope) -> Value:
-        value = scope.lookup(e.name)
-        if value is MISSING:
-            if e.name == "$parent_modules":
-                return float(len(self.stack))
-            self.warn(f"Ignoring unknown variable '{e.name}'", e.pos)
-            return UNDEF
-        return value
-
-    def _range(self, e: ast.Range, scope: Scope) -> Value:
-        start = self.expr(e.start, scope)
-        step = 1.0 if e.step is None else self.expr(e.step, scope)
-        end = self.expr(e.end, scope)
-        if not all(isinstance(v, float) for v in (start, step, end)):
-            return UNDEF
-        if e.step is None and start > end:
-            self.result.log.append(
-                "DEPRECATED: Using ranges of the form [begin:end] with begin value greater than the end value "
-                f"is deprecated.{self.where(e.pos)}")
-            start, end = end, start
-        return Range(start, step, end)
-
-    def _vector(self, e: ast.Vector, scope: Scope) -> Value:
-        out: list[Value] = []
-        for item in e.items:
-            self.element(item, scope, out)
-        return tuple(out)
-
-    def element(self, item: Any, scope: Scope, out: list[Value]) -> None:
-        """Append what one list element makes (comprehensions several, or none)."""
-        kind = type(item)
-        if kind is ast.LcFor:
-            for inner in self.loop_scopes(item.args, scope, item.pos):
-                self.element(item.body, inner, out)
-        elif kind is ast.LcIf:
-            if self._ops.is_true(self.expr(item.cond, scope)):
-                self.element(item.then, scope, out)
-            elif item.otherwise is not None:
-                self.element(item.otherwise, scope, out)
-        elif kind is ast.LcLet:
-            self.element(item.body, self.let_scope(item.args, scope), out)
-        elif kind is ast.LcEach:
-            inner: list[Value] = []
-            self.element(item.body, scope, inner)
-            for value in inner:
-                if isinstance(value, (tuple, str, Range)):
-                    out.extend(self.iterate(value, item.pos))
-                else:
-                    out.append(value)
-        elif kind is ast.LcForC:
-            self.c_for(item, scope, out)
-        else:
-            out.append(self.expr(item, scope))
-
-    def c_for(self, item: ast.LcForC, scope: Scope, out: list[Value]) -> None:
-        current = self.let_scope(item.init, scope)
-        for _ in range(MAX_RANGE):
-            if not self._ops.is_true(self.expr(item.cond, current)):
-                return
-            self.element(item.body, current, out)
-            following = Scope(parent=scope)
-            for arg in item.update:
-                following.vars[arg.name] = self.expr(arg.value, current)
-            for name, value in current.vars.items():
-                following.vars.setdefault(name, value)
-            current = following
-        self.warn("For loop counter exceeded limit", item.pos)
-
-    def let_scope(self, args: tuple[ast.Argument, ...], scope: Scope) -> Scope:
-        inner = Scope(parent=scope)
-        for arg in args:
-            if arg.name is not None:
-                inner.vars[arg.name] = self.expr(arg.value, inner)
-        return inner
-
-    def _binary(self, e: ast.BinaryOp, scope: Scope) -> Value:
-        left = self.expr(e.left, scope)
-        if e.op == "&&":
-            return self._ops.is_true(left) and self._ops.is_true(self.expr(e.right, scope))
-        if e.op == "||":
-            return self._ops.is_true(left) or self._ops.is_true(self.expr(e.right, scope))
-        return self._ops.binary(e.op, left, self.expr(e.right, scope), self.warner(e.pos))
-
-    def _unary(self, e: ast.UnaryOp, scope: Scope) -> Value:
-        return self._ops.unary(e.op, self.expr(e.operand, scope), self.warner(e.pos))
-
-    def _ternary(self, e: ast.Ternary, scope: Scope) -> Value:
-        chosen = e.then if self._ops.is_true(self.expr(e.cond, scope)) else e.otherwise
-        return self.expr(chosen, scope)
-
-    def _index(self, e: ast.Index, scope: Scope) -> Value:
-        value, index = self.expr(e.value, scope), self.expr(e.index, scope)
-        if isinstance(value, (tuple, str)) and isinstance(index, float) and not math.isnan(index):
-            i = math.floor(index) if math.isfinite(index) else -1
-            return value[i] if 0 <= i < len(value) else UNDEF
-        return UNDEF
-
-    def _member(self, e: ast.Member, scope: Scope) -> Value:
-        value = self.expr(e.value, scope)
-        if isinstance(value, tuple):
-            i = {"x": 0, "y": 1, "z": 2}.get(e.name, -1)
-            return value[i] if 0 <= i < len(value) else UNDEF
-        if isinstance(value, Range):
-            return {"begin": value.start, "step": value.step, "end": value.end}.get(e.name, UNDEF)
-        return UNDEF
-
-    def _function_literal(self, e: ast.FunctionLiteral, scope: Scope) -> Value:
-        return FunctionValue(tuple((p.name, p.default) for p in e.params), e.body, scope)
-
-    def _let(self, e: ast.Let, scope: Scope) -> Value:
-        return self.expr(e.body, self.let_scope(e.args, scope))
-
-    def _assert(self, e: ast.Assert, scope: Scope) -> Value:
-        self.check_assert(e.args, scope, e.pos)
-        return UNDEF if e.body is None else self.expr(e.body, scope)
-
-    def _echo(self, e: ast.Echo, scope: Scope) -> Value:
-        self.echo(e.args, scope)
-        return UNDEF if e.body is None else self.expr(e.body, scope)
-
-    def _call(self, e: ast.Call, scope: Scope) -> Value:
-        if isinstance(e.callee, ast.Var):
-            name = e.callee.name
-            user = scope.function(name)
-            if user is not None:
-                return self.call_user(user, e.args, scope, e.pos)
-            value = scope.lookup(name)
-            if isinstance(value, FunctionValue):
-                return self.call_literal(value, e.args, scope, e.pos)
-            if name == "parent_module":
-                return self.parent_module(e, scope)
-            builtin = self.builtin_function(name)
-            if builtin is not None:
-                args, kwargs = self.arguments(e.args, scope)
-                from solidgen.scad.functions import Call
-                return builtin(Call(args, kwargs, warn=self.warner(e.pos), pos=e.pos))
-            self.warn(f"Ignoring unknown function '{name}'", e.pos)
-            return UNDEF
-        callee = self.expr(e.callee, scope)
-        if isinstance(callee, FunctionValue):
-            return self.call_literal(callee, e.args, scope, e.pos)
-        self.warn(f"Can't call function on {self._fmt.echo_repr(callee)}", e.pos)
-        return UNDEF
-
-    def builtin_function(self, name: str) -> Callable[..., Value] | None:
-        try:
-            from solidgen.scad.functions import FUNCTIONS
-        except ImportError:
-            return None
-        return FUNCTIONS.get(name)
-
-    def parent_module(self, e: ast.Call, scope: Scope) -> Value:
-        args, _ = self.arguments(e.args, scope)
-        n = int(args[0]) if args and isinstance(args[0], float) else 0
-        # the module whose body is running is stack[-1]; the call itself is not on the stack
-        stack = self.stack
-        if n < 0 or n >= len(stack):
-            self.warn(f"Parent module index ({n}) greater than the number of modules on the stack", e.pos)
-            return UNDEF
-        return stack[len(stack) - 1 - n]
-
-    def call_literal(self, fn: FunctionValue, args: tuple[ast.Argument, ...], scope: Scope,
-                     pos: ast.Pos) -> Value:
-        frame = Scope(parent=fn.scope, caller=scope)
-        self.bind(fn.params, args, scope, frame, pos)
-        self.enter("function", "function literal", pos)
-        try:
-            return self.expr(fn.body, frame)
-        finally:
-            self.depth -= 1
-
-    def call_user(self, fn: UserFunction, args: tuple[ast.Argument, ...], scope: Scope, pos: ast.Pos) -> Value:
-        definition = fn.definition
-        self.enter("function", definition.name, definition.body.pos if hasattr(definition.body, "pos") else pos)
-        try:
-            for _ in range(MAX_TAIL_CALLS):
-                frame = Scope(parent=fn.scope, caller=scope)
-                self.bind(definition.params, args, scope, frame, pos)
-                value = self.tail(definition.body, frame, fn)
-                if not isinstance(value, _TailCall):
-                    return value
-                args, scope, pos = value.args, frame, value.pos
-            raise self.error(f"Recursion detected calling function '{definition.name}'", definition.pos)
-        finally:
-            self.depth -= 1
-
-    def tail(self, e: Any, scope: Scope, fn: UserFunction) -> Value | _TailCall:
-        """Evaluate a function body; a ternary branch calling the same function comes back as a _TailCall."""
-        while isinstance(e, ast.Ternary):
-            e = e.then if self._ops.is_true(self.expr(e.cond, scope)) else e.otherwise
-            if isinstance(e, ast.Call) and isinstance(e.callee, ast.Var) \
-                    and scope.function(e.callee.name) is fn:
-                return _TailCall(fn, e.args, e.pos)
-        return self.expr(e, scope)
-
     # ------------------------------------------------------------------ a whole file
 
     def run_file(self, tree: ast.File) -> Result:
@@ -697,15 +354,6 @@ class Evaluator:
         self.result.nodes = self.root_nodes if self.root_nodes is not None else nodes
         return self.result
 
-
-_EXPR: dict[type, Callable[[Evaluator, Any, Scope], Value]] = {
-    ast.Number: Evaluator._number, ast.String: Evaluator._literal, ast.Bool: Evaluator._literal,
-    ast.Undef: Evaluator._undef, ast.Var: Evaluator._var, ast.Range: Evaluator._range,
-    ast.Vector: Evaluator._vector, ast.BinaryOp: Evaluator._binary, ast.UnaryOp: Evaluator._unary,
-    ast.Ternary: Evaluator._ternary, ast.Call: Evaluator._call, ast.Index: Evaluator._index,
-    ast.Member: Evaluator._member, ast.FunctionLiteral: Evaluator._function_literal,
-    ast.Let: Evaluator._let, ast.Assert: Evaluator._assert, ast.Echo: Evaluator._echo,
-}
 
 
 def _in_big_stack(work: Callable[[], Result]) -> Result:
