@@ -10,6 +10,7 @@ from solidgen.cli.models import run_script
 ROOT = Path(__file__).resolve().parent.parent
 SNIPPETS = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
 EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
+SCAD_EXAMPLES = sorted((ROOT / "examples").glob("*.scad"))
 
 
 @pytest.mark.parametrize("code", SNIPPETS, ids=[f"readme-{i}" for i in range(len(SNIPPETS))])
@@ -31,3 +32,13 @@ def test_example_builds_a_solid(script):
     solid = model.solid()
     assert not solid.is_empty() and solid.volume() > 0
     assert solid.to_mesh().is_watertight()
+
+
+@pytest.mark.parametrize("script", SCAD_EXAMPLES, ids=[p.stem for p in SCAD_EXAMPLES])
+def test_scad_example_builds_a_solid(script):
+    from solidgen.scad.evaluator import evaluate_file
+
+    result = evaluate_file(script)
+    assert result.echo and not result.warnings
+    solid = result.root.solid()
+    assert solid.volume() > 0 and solid.to_mesh().is_watertight()
