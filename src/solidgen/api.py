@@ -192,6 +192,27 @@ def polygon(points: Sequence[Sequence[Number]], paths: Sequence[Sequence[int]] |
     return N.Polygon(points=pts, paths=frozen_paths, convexity=int(convexity))
 
 
+def text(text: str, size: Number = 10, font: str | None = None, *, halign: str = "left",
+         valign: str = "baseline", spacing: Number = 1, direction: str = "ltr", language: str = "en",
+         script: str | None = None, fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
+    """One line of text as a 2D region, laid out as OpenSCAD's text() (default font Liberation Sans).
+
+    Raises:
+        InvalidArgument: for a size that is not positive, or an unknown alignment or direction.
+    """
+    if not size > 0:
+        raise InvalidArgument(f"text size must be positive, got {size}")
+    if halign not in ("left", "center", "right") or valign not in ("top", "center", "baseline", "bottom"):
+        raise InvalidArgument(f"text halign is left/center/right and valign top/center/baseline/bottom "
+                              f"(got {halign!r}, {valign!r})")
+    if direction not in ("ltr", "rtl", "ttb", "btt"):
+        raise InvalidArgument(f"text direction is ltr, rtl, ttb or btt (got {direction!r})")
+    fn, fa, fs = _primitive_special(fn, fa, fs)
+    return N.Text(text=str(text), size=float(size), font=font, halign=halign, valign=valign,
+                  spacing=float(spacing), direction=direction, language=language, script=script,
+                  fn=fn, fa=fa, fs=fs)
+
+
 # -- booleans -----------------------------------------------------------------------------
 
 

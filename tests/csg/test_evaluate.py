@@ -194,3 +194,19 @@ def test_linear_extrude_segments_split_edges_without_changing_the_shape():
     twisted = sg.square(10, center=True).linear_extrude(5, twist=60, slices=10, segments=40)
     assert twisted.solid().n_vertices == 11 * 40
     assert "segments = 40" in split.dump()
+
+
+def test_text_node_dumps_as_openscad_and_extrudes():
+    pytest.importorskip("freetype")
+    pytest.importorskip("uharfbuzz")
+    t = sg.text("Hi", size=5, font="Liberation Sans:style=Bold", halign="center", valign="top",
+                spacing=1.2, direction="rtl", language="fr", script="latin", fn=8)
+    # `openscad -o x.csg` of the same text() call, 2021.01.
+    assert t.dump() == ('text(text = "Hi", size = 5, spacing = 1.2, font = "Liberation Sans:style=Bold", '
+                        'direction = "rtl", language = "fr", script = "Lati", halign = "center", '
+                        'valign = "top", $fn = 8, $fa = 12, $fs = 2);\n')
+    assert "script = \"Latn\"" in sg.text("a").dump()
+    solid = sg.text("o", size=10).linear_extrude(2).solid()
+    assert solid.genus() == 1 and solid.volume() == pytest.approx(2 * sg.text("o", size=10).area())
+    with pytest.raises(sg.InvalidArgument):
+        sg.text("x", halign="middle")

@@ -144,6 +144,13 @@ def _args(node: N.Node) -> str:
         return f"delta = {fmt(node.delta)}, chamfer = {fmt(node.chamfer)}, {_special(node)}"
     if isinstance(node, N.Projection):
         return f"cut = {fmt(node.cut)}, convexity = {node.convexity}"
+    if isinstance(node, N.Text):
+        # OpenSCAD prints the script as HarfBuzz's tag for it: "Latn" by default, else the name's first four letters.
+        script = "Latn" if node.script is None else node.script[:4].capitalize()
+        return (f"text = {fmt(node.text)}, size = {fmt(node.size)}, spacing = {fmt(node.spacing)}, "
+                f"font = {fmt(node.font or '')}, direction = {fmt(node.direction)}, language = {fmt(node.language)}, "
+                f"script = {fmt(script)}, halign = {fmt(node.halign)}, valign = {fmt(node.valign)}, "
+                f"{_special(node)}")
     if isinstance(node, N.Geometry):
         return (f"file = {fmt(node.source)}, layer = \"\", origin = [0, 0], scale = 1, convexity = 1, "
                 f"$fn = 0, $fa = 12, $fs = 2, timestamp = 0")

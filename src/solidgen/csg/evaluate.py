@@ -225,6 +225,15 @@ def _square(node: N.Square, _: list) -> Value:
     return primitives.square(node.size, center=node.center)
 
 
+@_rule(N.Text)
+def _text(node: N.Text, _: list) -> Value:
+    from solidgen.geom.text import text
+
+    return text(node.text, size=node.size, font=node.font, halign=node.halign, valign=node.valign,
+                spacing=node.spacing, direction=node.direction, language=node.language,
+                script=node.script or "latin", fn=node.fn, fa=node.fa, fs=node.fs)
+
+
 @_rule(N.Polygon)
 def _polygon(node: N.Polygon, _: list) -> Value:
     return primitives.polygon(node.points, node.paths)

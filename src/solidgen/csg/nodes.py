@@ -251,6 +251,26 @@ class Polygon(Node):
     fixed_dim = 2
 
 
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Text(Node):
+    """One line of text as a 2D region (OpenSCAD's text(), shaped with HarfBuzz, drawn with FreeType)."""
+
+    name: ClassVar[str] = "text"
+    text: str = ""
+    size: float = 10.0
+    font: str | None = None
+    halign: str = "left"
+    valign: str = "baseline"
+    spacing: float = 1.0
+    direction: str = "ltr"
+    language: str = "en"
+    script: str | None = None
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    fixed_dim = 2
+
+
 # -- booleans and groups ----------------------------------------------------------------
 
 
@@ -377,4 +397,4 @@ class Projection(Node):
 
 
 PRIMITIVES_3D = (Cube, Sphere, Cylinder, Polyhedron, Prism, Pyramid, Torus, Wedge)
-PRIMITIVES_2D = (Circle, Square, Polygon)
+PRIMITIVES_2D = (Circle, Square, Polygon, Text)
