@@ -350,7 +350,19 @@ CASES: dict = {'assign_last_wins': {'source': 'echo(x);\na = 1;\necho(a=a, "s", 
                           'ECHO: 0.5',
                           'ECHO: 1',
                           'ECHO: 1.5',
-                          'ECHO: 2']}}
+                          'ECHO: 2']},
+ 'if_structure': {'csg': 'group();\n'
+                          'group();\n'
+                          'multmatrix([[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]);\n'
+                          'group();',
+                   'log': ['ECHO: 1'],
+                   'source': 'if (false) cube();\n'
+                             'if (false) cube(); else {}\n'
+                             'module n() { if (false) cube(); }\n'
+                             'n();\n'
+                             'translate([1,0,0]) if (false) cube();\n'
+                             'for (i=[]) cube();\n'
+                             'echo(1);\n'}}
 
 
 def run(name: str, source: str, folder: Path) -> tuple[str, list[str]]:

@@ -1,7 +1,8 @@
 """Model files: `save` and `load` pick the format from the suffix; one module per format family.
 
 Meshes: STL, OBJ, OFF, PLY, 3MF, GLB (read and write) and AMF (read only);
-2D shapes: SVG and DXF (write). Every file is written atomically.
+2D shapes: SVG and DXF (write, and read by `load_shape` as OpenSCAD's import()).
+Every file is written atomically.
 """
 
 from __future__ import annotations
@@ -19,13 +20,14 @@ from solidgen.geom.solid import Solid
 from solidgen.io.atomic import atomic_open, atomic_write
 from solidgen.io.source import read_input
 
-__all__ = ["MESH_SUFFIXES", "READ_SUFFIXES", "SHAPE_SUFFIXES", "atomic_open", "atomic_write",
-           "load", "save"]
+__all__ = ["MESH_SUFFIXES", "READ_SUFFIXES", "SHAPE_READ_SUFFIXES", "SHAPE_SUFFIXES", "atomic_open",
+           "atomic_write", "load", "load_shape", "save"]
 
 _MESH_MODULES = {".stl": "stl", ".obj": "obj", ".off": "off", ".ply": "ply", ".3mf": "threemf",
                  ".glb": "glb"}
 _SHAPE_MODULES = {".svg": "svg", ".dxf": "dxf"}
 _READ_MODULES = {**_MESH_MODULES, ".amf": "amf"}
+_SHAPE_READERS = {".svg": ("svg_read", "decode_svg"), ".dxf": ("dxf_read", "decode_dxf")}
 
 MESH_SUFFIXES: tuple[str, ...] = tuple(_MESH_MODULES)
 """Suffixes `save` writes a Mesh or Solid to."""
@@ -33,6 +35,8 @@ SHAPE_SUFFIXES: tuple[str, ...] = tuple(_SHAPE_MODULES)
 """Suffixes `save` writes a Shape to."""
 READ_SUFFIXES: tuple[str, ...] = tuple(_READ_MODULES)
 """Suffixes `load` reads a Mesh from."""
+SHAPE_READ_SUFFIXES: tuple[str, ...] = tuple(_SHAPE_READERS)
+"""Suffixes `load_shape` reads a Shape from."""
 
 
 def save(obj: Mesh | Solid | Shape, path: str | os.PathLike, **options: object) -> None:
@@ -83,6 +87,35 @@ def load(path: str | os.PathLike) -> Mesh:
             f"supported: {', '.join(READ_SUFFIXES)}")
     data = read_input(path)
     return _module(_READ_MODULES[suffix]).decode(data, path)
+
+
+def load_shape(path: str | os.PathLike, **options: object) -> Shape:
+    """Read a 2D shape from an .svg or .dxf file as OpenSCAD 2021.01's import() does.
+
+    Args:
+        path: the file; its suffix (any case) picks the reader.
+        **options: for .dxf `layer`, `origin`, `scale`, `fn`, `fa`, `fs`;
+            for .svg `dpi` and `center`.
+
+    Raises:
+        InvalidArgument: for a suffix that is not one of SHAPE_READ_SUFFIXES, or an unknown option.
+        FileFormatError: if the file is missing, empty or malformed; the message
+            names the file and the line.
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in _SHAPE_READERS:
+        raise InvalidArgument(
+            f"cannot load a shape from {path}: unknown suffix {suffix or '(none)'!r}; "
+            f"supported: {', '.join(SHAPE_READ_SUFFIXES)}")
+    module_name, function_name = _SHAPE_READERS[suffix]
+    decode = getattr(_module(module_name), function_name)
+    accepted = [name for name, p in inspect.signature(decode).parameters.items()
+                if p.kind is inspect.Parameter.KEYWORD_ONLY]
+    unknown = sorted(set(options) - set(accepted))
+    if unknown:
+        raise InvalidArgument(f"{suffix} import does not take option {', '.join(unknown)}; "
+                              f"it takes: {', '.join(accepted)}")
+    return decode(read_input(path), path, **options)
 
 
 def _module(name: str) -> ModuleType:

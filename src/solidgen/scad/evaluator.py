@@ -9,6 +9,7 @@ here; expressions in `expressions.py`.
 
 from __future__ import annotations
 
+import math
 import sys
 import threading
 from collections.abc import Callable, Iterator
@@ -20,7 +21,7 @@ from solidgen import api
 from solidgen.csg import dump as csg_dump
 from solidgen.csg import nodes as N
 from solidgen.scad import ast
-from solidgen.scad.context import SPECIAL_DEFAULTS, Scope, UserModule
+from solidgen.scad.context import SPECIAL_DEFAULTS, Scope, UserFunction, UserModule
 from solidgen.scad.expressions import Expressions
 from solidgen.scad.loader import Loader, read_source
 from solidgen.scad.modules import BUILTIN_MODULES, BuiltinCall, instantiate
@@ -29,7 +30,7 @@ from solidgen.scad.runtime_errors import ScadRuntimeError
 from solidgen.scad.values import Range, Value
 
 _STACK_BYTES = 512 * 1024 * 1024
-_CONTROL = {"for", "intersection_for", "let", "echo", "assert", "children"}
+_CONTROL = {"for", "intersection_for", "let", "echo", "assert", "children", "child", "assign"}
 
 
 @dataclass
@@ -97,9 +98,10 @@ class Evaluator(Expressions):
     """One run: the loader, the output lines, the module stack and the call depth."""
 
     def __init__(self, loader: Loader, main_dir: Path | None, defines: dict[str, Value],
-                 preview: bool = False) -> None:
+                 preview: bool = False, main_file: str = "<string>") -> None:
         super().__init__()
         self.preview = preview
+        self.main_file = main_file
         self.loader = loader
         self.main_dir = main_dir
         self.defines = defines
@@ -119,17 +121,19 @@ class Evaluator(Expressions):
             return cached[1]
         assignments: list[ast.Assignment] = []
         where: dict[str, int] = {}
+        latest: dict[str, ast.Pos] = {}
         made = _Body(assignments, [], [], [], [])
         for stmt in self._flatten(statements, directory):
             if isinstance(stmt, ast.Assignment):
                 if stmt.name in where:
                     first = assignments[where[stmt.name]]
                     if stmt.name not in self.defines:
-                        self.warn(f"{stmt.name} was assigned on line {first.pos[1]} but was overwritten", stmt.pos)
+                        self._overwritten(stmt, latest[stmt.name])
                     assignments[where[stmt.name]] = replace(stmt, pos=first.pos)
                 else:
                     where[stmt.name] = len(assignments)
                     assignments.append(stmt)
+                latest[stmt.name] = stmt.pos
             elif isinstance(stmt, ast.FunctionDef):
                 made.functions.append(stmt)
             elif isinstance(stmt, ast.ModuleDef):
@@ -142,6 +146,15 @@ class Evaluator(Expressions):
                 self._prepare_nested(stmt, directory)
         self._bodies[id(statements)] = (statements, made)
         return made
+
+    def _overwritten(self, stmt: ast.Assignment, previous: ast.Pos) -> None:
+        """OpenSCAD's warning for a reassignment: within the main file, or within one other file
+        on another line; none across files (an include overriding a library's default)."""
+        if previous[0] == stmt.pos[0] == self.main_file:
+            self.warn(f"{stmt.name} was assigned on line {previous[1]} but was overwritten", stmt.pos)
+        elif previous[0] == stmt.pos[0] and previous[1] != stmt.pos[1]:
+            self.warn(f'{stmt.name} was assigned on line {previous[1]} of "{self.display(previous[0])}" '
+                      "but was overwritten", stmt.pos)
 
     def _prepare_nested(self, stmt: ast.Statement, directory: Path | None) -> None:
         if isinstance(stmt, ast.ModuleCall):
@@ -211,6 +224,7 @@ class Evaluator(Expressions):
         if found is None:
             found = Scope(parent=self.root_scope)
             self._used[path] = found
+            self.libraries[id(found)] = path.parent
             body = self.body(self.loader.load(path).body, path.parent)
             self.define(body, found)
             for stmt in body.assignments:
@@ -225,7 +239,7 @@ class Evaluator(Expressions):
         if isinstance(stmt, ast.IfElse):
             branch = stmt.then if self._ops.is_true(self.expr(stmt.cond, scope)) else stmt.otherwise
             if branch is None:
-                return [api.group()]
+                return []  # a false `if` without `else` makes no node at all
             return [api.group(self.run_body(branch, Scope(parent=scope), self.directory_of(stmt.pos)))]
         if isinstance(stmt, ast.Modifier):
             if stmt.op == "*":
@@ -251,9 +265,16 @@ class Evaluator(Expressions):
             self.stack.append(call.name)
             try:
                 inner = Scope(parent=scope, vars={k: v for k, v in kwargs.items() if k.startswith("$")})
+                log, mark = self.result.log, len(self.result.log)
                 children = self.run_body(call.children, inner, self.directory_of(call.pos))
+                # OpenSCAD reads a builtin's parameters (and warns of them) before its children run
+                later = log[mark:]
+                del log[mark:]
                 node = instantiate(BuiltinCall(call.name, args, kwargs, tuple(children), inner.special,
-                                               self.warner(call.pos), self._fmt.echo_repr))
+                                               self.warner(call.pos), self._fmt.echo_repr,
+                                               warn_args=self.local_warner(call.pos, scope),
+                                               deprecate=self.deprecate))
+                log.extend(later)
             finally:
                 self.stack.pop()
             return [] if node is None else [node]
@@ -281,6 +302,16 @@ class Evaluator(Expressions):
         name, directory = call.name, self.directory_of(call.pos)
         if name == "children":
             return self.children(call, scope)
+        if name == "child":
+            self.deprecate("child() will be removed in future releases. Use children() instead.")
+            return self.children(call, scope, deprecated_child=True)
+        if name == "assign":
+            self.deprecate("The assign() module will be removed in future releases. "
+                           "Use a regular assignment instead.", call.pos)
+            # unlike let(), every argument is evaluated in the caller's scope
+            inner = Scope(parent=scope, vars={arg.name: self.expr(arg.value, scope)
+                                              for arg in call.args if arg.name is not None})
+            return [api.group(self.run_body(call.children, inner, directory))]
         if name in ("for", "intersection_for"):
             nodes: list[N.Node] = []
             self.stack.append(name)
@@ -304,7 +335,8 @@ class Evaluator(Expressions):
             return []
         return [api.group(self.run_body(call.children, Scope(parent=scope), directory))]
 
-    def children(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
+    def children(self, call: ast.ModuleCall, scope: Scope, deprecated_child: bool = False) -> list[N.Node]:
+        """children(...) as OpenSCAD selects them; the deprecated child(n) is children(n), n 0 by default."""
         frame = scope.frame()
         if frame is None:
             return []
@@ -316,7 +348,10 @@ class Evaluator(Expressions):
         self.define(body, inner)
         for stmt in body.assignments:
             inner.vars[stmt.name] = self.expr(stmt.value, inner)
-        if not args:
+        if deprecated_child:
+            index = args[0] if args and isinstance(args[0], float) else 0.0
+            picked, single = [math.trunc(index)] if math.isfinite(index) else [0], True
+        elif not args:
             picked, single = list(range(count)), False
         elif isinstance(args[0], float):
             picked, single = [args[0]], True
@@ -346,7 +381,7 @@ class Evaluator(Expressions):
     # ------------------------------------------------------------------ a whole file
 
     def run_file(self, tree: ast.File) -> Result:
-        self.root_scope = Scope(vars={**SPECIAL_DEFAULTS, "$preview": self.preview})
+        self.root_scope: Scope = Scope(vars={**SPECIAL_DEFAULTS, "$preview": self.preview})
         top = Scope(parent=self.root_scope)
         directory = self.main_dir
         self.body(tree.body, directory)
@@ -403,8 +438,9 @@ def evaluate_source(text: str, *, filename: str = "<string>", defines: dict[str,
     loader = Loader() if search_path is None else Loader(search_path=list(search_path))
     path = Path(filename)
     main_dir = path.resolve().parent if path.suffix and filename != "<string>" else None
-    tree = parse(text, filename=str(path.resolve()) if main_dir is not None else filename)
-    evaluator = Evaluator(loader, main_dir, dict(defines or {}), preview)
+    main_file = str(path.resolve()) if main_dir is not None else filename
+    tree = parse(text, filename=main_file)
+    evaluator = Evaluator(loader, main_dir, dict(defines or {}), preview, main_file=main_file)
     try:
         return _in_big_stack(lambda: evaluator.run_file(tree))
     except ScadRuntimeError as error:

@@ -29,12 +29,23 @@ class BuiltinCall:
     warn: Callable[[str], None]
     show: Callable[[Value], str] = repr
     params: dict[str, Value] = field(default_factory=dict)
+    warn_args: Callable[[str], None] | None = None  # argument-binding warnings (default: warn)
+    deprecate: Callable[[str], None] = field(default=lambda message: None)
 
-    def bind(self, *names: str) -> dict[str, Value]:
-        """Positional arguments to `names` in order, then named ones ($ names left out)."""
+    def bind(self, *names: str, also: tuple[str, ...] = ()) -> dict[str, Value]:
+        """Positional arguments to `names` in order, then named ones ($ names left out).
+
+        As OpenSCAD, warns of surplus positional arguments and of names neither in
+        `names` nor in `also` (the parameters that are named only).
+        """
+        warn = self.warn_args or self.warn
+        if len(self.args) > len(names):
+            warn("Too many unnamed arguments supplied")
         bound: dict[str, Value] = dict(zip(names, self.args))
         for key, value in self.kwargs.items():
             if not key.startswith("$"):
+                if key not in names and key not in also:
+                    warn(f"variable {key} not specified as parameter")
                 bound[key] = value
         self.params = bound
         return bound
@@ -94,25 +105,27 @@ def _radius(p: dict[str, Value], r: str, d: str) -> float | None:
 
 
 def sphere(call: BuiltinCall) -> N.Node:
-    p = call.bind("r")
+    p = call.bind("r", also=("d",))
     r = _radius(p, "r", "d")
     return api.sphere(1.0 if r is None else r, **_specials(call))
 
 
 def circle(call: BuiltinCall) -> N.Node:
-    p = call.bind("r")
+    p = call.bind("r", also=("d",))
     r = _radius(p, "r", "d")
     return api.circle(1.0 if r is None else r, **_specials(call))
 
 
 def cylinder(call: BuiltinCall) -> N.Node:
-    p = call.bind("h", "r1", "r2", "center")
+    p = call.bind("h", "r1", "r2", "center", also=("r", "d", "d1", "d2"))
     h = num(p.get("h", UNDEF))
     base = _radius(p, "r", "d")
     base = 1.0 if base is None else base
     r1, r2 = _radius(p, "r1", "d1"), _radius(p, "r2", "d2")
-    return api.cylinder(1.0 if h is None else h, base if r1 is None else r1, base if r2 is None else r2,
-                        _flag(p.get("center")), **_specials(call))
+    # OpenSCAD keeps a cylinder with negative h or radii in the tree (it renders as nothing),
+    # where api.cylinder would refuse it
+    return N.Cylinder(h=1.0 if h is None else h, r1=base if r1 is None else r1, r2=base if r2 is None else r2,
+                      center=_flag(p.get("center")), **_specials(call))
 
 
 def _points(value: Value, n: int) -> tuple[tuple[float, ...], ...] | None:
@@ -142,11 +155,11 @@ def _convexity(value: Value, default: int = 1) -> int:
 
 
 def polyhedron(call: BuiltinCall) -> N.Node | None:
-    p = call.bind("points", "faces", "convexity")
+    p = call.bind("points", "faces", "convexity", also=("triangles",))
     points = _points(p.get("points", UNDEF), 3)
     faces_value = p.get("faces", UNDEF)
     if faces_value is UNDEF and "triangles" in p:
-        call.warn("polyhedron(triangles=[]) will be removed in future releases. Use polyhedron(faces=[]) instead.")
+        call.deprecate("polyhedron(triangles=[]) will be removed in future releases. Use polyhedron(faces=[]) instead.")
         faces_value = p["triangles"]
     faces = _index_lists(faces_value)
     if points is None:
@@ -262,8 +275,11 @@ def resize(call: BuiltinCall) -> N.Node:
 
 
 def linear_extrude(call: BuiltinCall) -> N.Node:
-    p = call.bind("height", "center", "convexity", "twist", "slices", "scale")
+    p = call.bind("file", "layer", "height", "origin", "scale", "center", "twist", "slices",
+                  also=("convexity",))
     height = num(p.get("height", UNDEF))
+    if height is None and call.args and isinstance(call.args[0], float):
+        height = call.args[0]  # OpenSCAD takes a leading number as the height, not the file
     twist = num(p.get("twist", UNDEF))
     slices = num(p.get("slices", UNDEF))
     s = p.get("scale", UNDEF)
@@ -275,7 +291,7 @@ def linear_extrude(call: BuiltinCall) -> N.Node:
 
 
 def rotate_extrude(call: BuiltinCall) -> N.Node:
-    p = call.bind("angle", "convexity")
+    p = call.bind("file", "layer", "origin", "scale", "convexity", "angle")
     angle = num(p.get("angle", UNDEF))
     return api.rotate_extrude(call.children, angle=360.0 if angle is None else angle,
                               convexity=_convexity(p.get("convexity", UNDEF), 2), **_specials(call))
