@@ -64,7 +64,7 @@ def main() -> int:
                     line += f" {status:>12}"
                 else:
                     theirs_v = load(theirs).merged().volume()
-                    line += f" {theirs_s:12.2f} {theirs_s / ours_s:8.0f}x  {ours_v:.6g} vs {theirs_v:.6g}"
+                    line += f" {theirs_s:12.2f} {theirs_s / ours_s:8.3g}x  {ours_v:.6g} vs {theirs_v:.6g}"
             else:
                 line += f" {'skipped':>12}"
             print(line, flush=True)
