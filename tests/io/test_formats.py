@@ -390,24 +390,24 @@ def test_svg_is_one_even_odd_path_upright_in_mm(tmp_path, shape):
     assert min(ys) == pytest.approx(-3) and max(ys) == pytest.approx(0)
 
 
-def test_dxf_has_one_closed_polyline_per_outline(tmp_path, shape):
+def test_dxf_has_one_line_per_edge_as_openscad_writes(tmp_path, shape):
     save(shape, tmp_path / "shape.dxf")
     lines = (tmp_path / "shape.dxf").read_text().split("\n")
     pairs = list(zip(lines[0::2], lines[1::2]))
     kinds = [value for code, value in pairs if code.strip() == "0"]
-    assert kinds.count("POLYLINE") == len(shape.polygons()) == 3
-    assert kinds.count("SEQEND") == 3
-    assert kinds.count("VERTEX") == sum(len(p) for p in shape.polygons())
+    assert kinds.count("LINE") == sum(len(p) for p in shape.polygons())
     assert ("  2", "ENTITIES") in pairs and kinds[-1] == "EOF"
-    flags = [value for code, value in pairs if code.strip() == "70"]
-    assert flags == ["1"] * 3
+    # Each outline's edges chain end to start, so the outline closes.
+    xy = np.array([[float(v) for code, v in pairs if code.strip() in ("10", "20", "11", "21")]]).reshape(-1, 4)
+    first = len(shape.polygons()[0])
+    assert xy[first - 1, 2:] == pytest.approx(xy[0, :2])
 
 
 def test_trimesh_reads_our_dxf(tmp_path, shape):
     trimesh = pytest.importorskip("trimesh")
     save(shape, tmp_path / "shape.dxf")
     path = trimesh.load_path(str(tmp_path / "shape.dxf"))
-    assert len(path.entities) == 3
+    assert len(path.paths) == 3  # the LINEs chain into the three closed outlines
     np.testing.assert_allclose(path.bounds, np.array(shape.bounds()), atol=1e-9)
 
 
