@@ -12,7 +12,7 @@ from solidgen.api import (
     circle, color, cone, cube, cuboid, cylinder, difference, geometry, group, hull, intersection,
     linear_extrude, load, minkowski, mirror, multmatrix, offset, param, polygon, polyhedron,
     prism, projection, pyramid, resize, rotate, rotate_extrude, scale, show, sphere,
-    square, text, torus, translate, union, wedge,
+    square, surface, text, torus, translate, union, wedge,
 )
 from solidgen.csg.nodes import Node
 from solidgen.errors import (
@@ -30,6 +30,6 @@ __all__ = [
     "cube", "cuboid", "cylinder", "difference", "geometry", "group", "hull", "intersection",
     "linear_extrude", "load", "minkowski", "mirror", "multmatrix", "offset", "param", "polygon",
     "polyhedron", "prism", "projection", "pyramid", "resize", "rotate",
-    "rotate_extrude", "save", "scale", "show", "sphere", "square", "text", "torus", "translate", "union",
+    "rotate_extrude", "save", "scale", "show", "sphere", "square", "surface", "text", "torus", "translate", "union",
     "wedge",
 ]

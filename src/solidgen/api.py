@@ -355,11 +355,20 @@ def geometry(value, *, source: str = "") -> N.Node:
     return N.Geometry(value=value, source=source, dimension=dimension)
 
 
-def load(path: str | Path) -> N.Node:
-    """A mesh file (.stl .obj .off .ply .3mf .glb .amf) as a node; it must bound a solid."""
-    from solidgen.io import load as load_mesh
+def load(path: str | Path, **options: object) -> N.Node:
+    """A file as a node: a mesh (.stl .obj .off .ply .3mf .glb .amf) that bounds a solid,
+    or a 2D drawing (.svg, .dxf; `options` as OpenSCAD's import(): layer, origin, scale, dpi...)."""
+    from solidgen import io
 
-    return geometry(load_mesh(path).to_solid(), source=str(path))
+    if Path(path).suffix.lower() in io.SHAPE_READ_SUFFIXES:
+        return geometry(io.load_shape(path, **options), source=str(path))
+    return geometry(io.load(path).to_solid(), source=str(path))
+
+
+def surface(file: str | Path, center: bool = False, invert: bool = False, *, convexity: int = 1) -> N.Node:
+    """OpenSCAD's surface(): the solid under a height map (.dat numbers or a PNG's brightness)."""
+    return N.Surface(file=str(Path(file).resolve()), center=bool(center), invert=bool(invert),
+                     convexity=int(convexity))
 
 
 # -- .py model files ------------------------------------------------------------------------

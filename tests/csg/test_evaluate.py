@@ -210,3 +210,25 @@ def test_text_node_dumps_as_openscad_and_extrudes():
     assert solid.genus() == 1 and solid.volume() == pytest.approx(2 * sg.text("o", size=10).area())
     with pytest.raises(sg.InvalidArgument):
         sg.text("x", halign="middle")
+
+
+def test_surface_node(tmp_path, monkeypatch):
+    (tmp_path / "h.dat").write_text("# heights\n0 1\n1 2\n")
+    monkeypatch.chdir(tmp_path)
+    node = sg.surface("h.dat", center=True)
+    text = node.dump()
+    assert text.startswith('surface(file = "h.dat", center = true, invert = false, timestamp = ')
+    assert int(text.split("timestamp = ")[1].split(")")[0]) > 0
+    lo, hi = node.bounds()
+    # One cell of side 1; the base is at min(heights) - 1 = -1.
+    assert lo == pytest.approx([-0.5, -0.5, -1]) and hi == pytest.approx([0.5, 0.5, 2])
+    assert node.solid().is_watertight()
+
+
+def test_load_2d_drawing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (sg.square(4) - sg.square(1).translate([1, 1])).save("part.dxf")
+    node = sg.load("part.dxf")
+    assert node.dim == 2 and node.area() == pytest.approx(15)
+    assert node.dump().startswith('import(file = "part.dxf", layer = "", origin = [0, 0], scale = 1')
+    assert node.linear_extrude(2).volume() == pytest.approx(30)

@@ -9,6 +9,7 @@ same geometry, so the dump stays valid OpenSCAD.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterable
 from decimal import ROUND_HALF_UP, Context, Decimal
 from typing import Any
@@ -151,10 +152,29 @@ def _args(node: N.Node) -> str:
                 f"font = {fmt(node.font or '')}, direction = {fmt(node.direction)}, language = {fmt(node.language)}, "
                 f"script = {fmt(script)}, halign = {fmt(node.halign)}, valign = {fmt(node.valign)}, "
                 f"{_special(node)}")
+    if isinstance(node, N.Surface):
+        return (f"file = {fmt(_shown_path(node.file))}, center = {fmt(node.center)}, "
+                f"invert = {fmt(node.invert)}, timestamp = {_timestamp(node.file)}")
     if isinstance(node, N.Geometry):
-        return (f"file = {fmt(node.source)}, layer = \"\", origin = [0, 0], scale = 1, convexity = 1, "
-                f"$fn = 0, $fa = 12, $fs = 2, timestamp = 0")
+        return (f"file = {fmt(_shown_path(node.source))}, layer = \"\", origin = [0, 0], scale = 1, "
+                f"convexity = 1, $fn = 0, $fa = 12, $fs = 2, timestamp = {_timestamp(node.source)}")
     return ""
+
+
+def _shown_path(path: str) -> str:
+    """A file as OpenSCAD names it in a dump: relative to the working folder."""
+    try:
+        return os.path.relpath(path)
+    except ValueError:  # another drive on Windows
+        return path
+
+
+def _timestamp(path: str) -> int:
+    """OpenSCAD's `timestamp` argument: the file's modification time in seconds, 0 if it is missing."""
+    try:
+        return int(os.stat(path).st_mtime)
+    except OSError:
+        return 0
 
 
 def _geometry_as_node(node: N.Geometry) -> N.Node:

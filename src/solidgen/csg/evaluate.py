@@ -225,6 +225,13 @@ def _square(node: N.Square, _: list) -> Value:
     return primitives.square(node.size, center=node.center)
 
 
+@_rule(N.Surface)
+def _surface(node: N.Surface, _: list) -> Value:
+    from solidgen.geom.surface import surface
+
+    return surface(node.file, center=node.center, invert=node.invert, convexity=node.convexity)
+
+
 @_rule(N.Text)
 def _text(node: N.Text, _: list) -> Value:
     from solidgen.geom.text import text

@@ -221,6 +221,18 @@ def _geometry_digest(value: Solid | Shape | Mesh) -> bytes:
     return h.digest()
 
 
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Surface(Node):
+    """OpenSCAD's surface(): the solid under a height map read from a .dat matrix or a PNG."""
+
+    name: ClassVar[str] = "surface"
+    file: str = ""
+    center: bool = False
+    invert: bool = False
+    convexity: int = 1
+    fixed_dim = 3
+
+
 # -- 2D primitives ----------------------------------------------------------------------
 
 
@@ -396,5 +408,5 @@ class Projection(Node):
     fixed_dim = 2
 
 
-PRIMITIVES_3D = (Cube, Sphere, Cylinder, Polyhedron, Prism, Pyramid, Torus, Wedge)
+PRIMITIVES_3D = (Cube, Sphere, Cylinder, Polyhedron, Prism, Pyramid, Torus, Wedge, Surface)
 PRIMITIVES_2D = (Circle, Square, Polygon, Text)
