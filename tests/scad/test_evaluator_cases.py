@@ -382,7 +382,12 @@ def expected_log(log: list[str]) -> list[str]:
     return [line for line in log if not line.startswith("TRACE:")]
 
 
-@pytest.mark.parametrize("name", list(CASES))
+# cases that take seconds: a tail-recursive loop runs its 1,000,000 iterations before "Recursion detected"
+SLOW_CASES = {"recursion_function"}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_CASES else n
+                                  for n in CASES])
 def test_case_matches_openscad(name: str, tmp_path: Path) -> None:
     if name in NEEDS_FUNCTIONS and not HAVE_FUNCTIONS:
         pytest.skip("solidgen.scad.functions is not there yet")

@@ -146,19 +146,38 @@ def _args(node: N.Node) -> str:
     if isinstance(node, N.Projection):
         return f"cut = {fmt(node.cut)}, convexity = {node.convexity}"
     if isinstance(node, N.Text):
-        # OpenSCAD prints the script as HarfBuzz's tag for it: "Latn" by default, else the name's first four letters.
-        script = "Latn" if node.script is None else node.script[:4].capitalize()
+        script = _script_tag(node)
+        script_arg = "" if script is None else f"script = {fmt(script)}, "
         return (f"text = {fmt(node.text)}, size = {fmt(node.size)}, spacing = {fmt(node.spacing)}, "
                 f"font = {fmt(node.font or '')}, direction = {fmt(node.direction)}, language = {fmt(node.language)}, "
-                f"script = {fmt(script)}, halign = {fmt(node.halign)}, valign = {fmt(node.valign)}, "
-                f"{_special(node)}")
+                f"{script_arg}halign = {fmt(node.halign)}, valign = {fmt(node.valign)}, {_special(node)}")
     if isinstance(node, N.Surface):
         return (f"file = {fmt(_shown_path(node.file))}, center = {fmt(node.center)}, "
-                f"invert = {fmt(node.invert)}, timestamp = {_timestamp(node.file)}")
+                f"invert = {fmt(node.invert)}, timestamp = {node.timestamp}")
+    if isinstance(node, N.Import):
+        return (f"file = {fmt(_shown_path(node.file))}, layer = {fmt(node.layer)}, origin = {fmt(node.origin)}, "
+                f"scale = {fmt(node.scale)}, convexity = {node.convexity}, {_special(node)}, "
+                f"timestamp = {node.timestamp}")
     if isinstance(node, N.Geometry):
         return (f"file = {fmt(_shown_path(node.source))}, layer = \"\", origin = [0, 0], scale = 1, "
                 f"convexity = 1, $fn = 0, $fa = 12, $fs = 2, timestamp = {_timestamp(node.source)}")
     return ""
+
+
+def _script_tag(node: N.Text) -> str | None:
+    """The script OpenSCAD prints: HarfBuzz's tag for a given name (its first four letters,
+    capitalised), else the one HarfBuzz guesses from the text; None (not printed) for digits
+    and symbols alone."""
+    if node.script is not None:
+        return node.script[:4].capitalize()
+    try:
+        import uharfbuzz
+    except ImportError:
+        return "Latn"
+    buffer = uharfbuzz.Buffer()
+    buffer.add_str(node.text)
+    buffer.guess_segment_properties()
+    return buffer.script
 
 
 def _shown_path(path: str) -> str:
@@ -167,14 +186,6 @@ def _shown_path(path: str) -> str:
         return os.path.relpath(path)
     except ValueError:  # another drive on Windows
         return path
-
-
-def _timestamp(path: str) -> int:
-    """OpenSCAD's `timestamp` argument: the file's modification time in seconds, 0 if it is missing."""
-    try:
-        return int(os.stat(path).st_mtime)
-    except OSError:
-        return 0
 
 
 def _geometry_as_node(node: N.Geometry) -> N.Node:

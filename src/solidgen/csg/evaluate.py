@@ -225,6 +225,18 @@ def _square(node: N.Square, _: list) -> Value:
     return primitives.square(node.size, center=node.center)
 
 
+@_rule(N.Import)
+def _import(node: N.Import, _: list) -> Value:
+    from solidgen import io
+
+    if node.dim == 2:
+        options = {"fn": node.fn, "fa": node.fa, "fs": node.fs}
+        if node.file.lower().endswith(".dxf"):
+            options.update(layer=node.layer or None, origin=node.origin, scale=node.scale)
+        return io.load_shape(node.file, **options)
+    return io.load(node.file).to_solid()
+
+
 @_rule(N.Surface)
 def _surface(node: N.Surface, _: list) -> Value:
     from solidgen.geom.surface import surface

@@ -221,6 +221,32 @@ def _geometry_digest(value: Solid | Shape | Mesh) -> bytes:
     return h.digest()
 
 
+_SHAPE_FILES = (".svg", ".dxf")
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Import(Node):
+    """OpenSCAD's import(): a mesh (3D) or a drawing (.svg, .dxf: 2D) read from `file` when evaluated.
+
+    `timestamp` (the file's modification time, as OpenSCAD records it) is part of
+    the key, so a changed file is read again.
+    """
+
+    name: ClassVar[str] = "import"
+    file: str = ""
+    layer: str = ""
+    origin: Vec = (0.0, 0.0)
+    scale: float = 1.0
+    convexity: int = 1
+    fn: float = 0.0
+    fa: float = 12.0
+    fs: float = 2.0
+    timestamp: int = 0
+
+    def _children_dim(self) -> int:
+        return 2 if self.file.lower().endswith(_SHAPE_FILES) else 3
+
+
 @dataclass(frozen=True, eq=False, kw_only=True)
 class Surface(Node):
     """OpenSCAD's surface(): the solid under a height map read from a .dat matrix or a PNG."""
@@ -230,6 +256,7 @@ class Surface(Node):
     center: bool = False
     invert: bool = False
     convexity: int = 1
+    timestamp: int = 0
     fixed_dim = 3
 
 

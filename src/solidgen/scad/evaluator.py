@@ -111,6 +111,8 @@ class Evaluator(Expressions):
         self.root_nodes: list[N.Node] | None = None
         self._bodies: dict[int, tuple[tuple, _Body]] = {}
         self._used: dict[Path, Scope] = {}
+        self._including: list[Path] = []  # the include chain being spliced
+        self._root_statement: ast.Statement | None = None
 
     # ------------------------------------------------------------------ bodies
 
@@ -140,7 +142,9 @@ class Evaluator(Expressions):
                 made.modules.append(stmt)
                 self.body(stmt.body, directory)
             elif isinstance(stmt, ast.Use):
-                made.uses.append((stmt, self._resolve(stmt.path, stmt.pos, directory, "library")))
+                # relative to the file the `use` is written in (an included file's own folder)
+                made.uses.append((stmt, self._resolve(stmt.path, stmt.pos, self.directory_of(stmt.pos) or directory,
+                                                      "library")))
             else:
                 made.instances.append(stmt)
                 self._prepare_nested(stmt, directory)
@@ -148,11 +152,12 @@ class Evaluator(Expressions):
         return made
 
     def _overwritten(self, stmt: ast.Assignment, previous: ast.Pos) -> None:
-        """OpenSCAD's warning for a reassignment: within the main file, or within one other file
-        on another line; none across files (an include overriding a library's default)."""
+        """OpenSCAD's warning for a reassignment: within the main file; of a main-file assignment by
+        an included file; within one other file on another line. None when the main file (or
+        another file) overrides an included file's assignment."""
         if previous[0] == stmt.pos[0] == self.main_file:
             self.warn(f"{stmt.name} was assigned on line {previous[1]} but was overwritten", stmt.pos)
-        elif previous[0] == stmt.pos[0] and previous[1] != stmt.pos[1]:
+        elif previous[0] == self.main_file or (previous[0] == stmt.pos[0] and previous[1] != stmt.pos[1]):
             self.warn(f'{stmt.name} was assigned on line {previous[1]} of "{self.display(previous[0])}" '
                       "but was overwritten", stmt.pos)
 
@@ -172,15 +177,22 @@ class Evaluator(Expressions):
                 yield from self._flatten(stmt.body, directory)
             elif isinstance(stmt, ast.Include):
                 path = self._resolve(stmt.path, stmt.pos, directory, "include file")
-                if path is not None:
-                    yield from self._flatten(self.loader.load(path).body, path.parent)
+                if path is not None and (str(path) == stmt.pos[0] or path in self._including):
+                    # a file including itself: OpenSCAD recurses until it runs out of file handles
+                    self.warn(f"Can't open include file '{stmt.path}'.", None)
+                elif path is not None:
+                    self._including.append(path)
+                    try:
+                        yield from self._flatten(self.loader.load(path).body, path.parent)
+                    finally:
+                        self._including.pop()
             else:
                 yield stmt
 
     def _resolve(self, name: str, pos: ast.Pos, directory: Path | None, what: str) -> Path | None:
         path = self.loader.resolve(name, directory)
         if path is None:
-            self.warn(f"Can't open {what} '{name}'.", None if what == "library" else pos)
+            self.warn(f"Can't open {what} '{name}'.", None)
         return path
 
     def directory_of(self, pos: ast.Pos) -> Path | None:
@@ -208,11 +220,13 @@ class Evaluator(Expressions):
     def define(self, body: _Body, scope: Scope) -> None:
         for use, path in body.uses:
             if path is not None:
+                # a library's own definitions only: what it uses in turn stays its own
                 library = self.used_scope(path)
-                for name, fn in library.functions.items():
-                    scope.functions.setdefault(name, fn)
-                for name, mod in library.modules.items():
-                    scope.modules.setdefault(name, mod)
+                own = self.body(self.loader.load(path).body, path.parent)
+                for f in own.functions:
+                    scope.functions.setdefault(f.name, library.functions[f.name])
+                for m in own.modules:
+                    scope.modules.setdefault(m.name, library.modules[m.name])
         for f in body.functions:
             scope.functions[f.name] = UserFunction(f, scope)
         for m in body.modules:
@@ -247,7 +261,9 @@ class Evaluator(Expressions):
             nodes = self.statement(stmt.statement, scope)
             if stmt.op == "!":
                 if self.root_nodes is None:
-                    self.root_nodes = nodes
+                    self.root_nodes, self._root_statement = nodes, stmt
+                elif stmt is not self._root_statement:
+                    self.warn("More than one Root Modifier (!)", stmt.pos)
             else:
                 for node in nodes:
                     self.result.modifiers[id(node)] = stmt.op
@@ -255,6 +271,13 @@ class Evaluator(Expressions):
         return []
 
     def module_call(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
+        self.calls.append((call.name, call.pos))
+        try:
+            return self._module_call(call, scope)
+        finally:
+            self.calls.pop()
+
+    def _module_call(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         user = scope.module(call.name)
         if user is not None:
             return self.user_module(user, call, scope)
@@ -273,7 +296,7 @@ class Evaluator(Expressions):
                 node = instantiate(BuiltinCall(call.name, args, kwargs, tuple(children), inner.special,
                                                self.warner(call.pos), self._fmt.echo_repr,
                                                warn_args=self.local_warner(call.pos, scope),
-                                               deprecate=self.deprecate))
+                                               deprecate=self.deprecate, directory=self.directory_of(call.pos)))
                 log.extend(later)
             finally:
                 self.stack.pop()
@@ -287,6 +310,10 @@ class Evaluator(Expressions):
         self.bind(definition.params, call.args, scope, frame, call.pos)
         child_body = self.body(call.children, self.directory_of(call.pos))
         frame.vars["$children"] = float(len(child_body.instances))
+        params = {p[0] if isinstance(p, tuple) else p.name for p in definition.params}
+        for stmt in self.body(definition.body, self.directory_of(definition.pos)).assignments:
+            if stmt.name in params and _is_literal(stmt.value):
+                self.warn(f"Module {definition.name}: Parameter {stmt.name} is overwritten with a literal", stmt.pos)
         self.enter("module", definition.name, definition.pos)
         self.stack.append(call.name)
         try:
@@ -314,18 +341,11 @@ class Evaluator(Expressions):
             return [api.group(self.run_body(call.children, inner, directory))]
         if name in ("for", "intersection_for"):
             nodes: list[N.Node] = []
-            self.stack.append(name)
-            try:
-                for inner in self.loop_scopes(call.args, scope, call.pos):
-                    nodes.extend(self.run_body(call.children, inner, directory))
-            finally:
-                self.stack.pop()
+            for inner in self.loop_scopes(call.args, scope, call.pos):  # not on parent_module's stack
+                nodes.extend(self.run_body(call.children, inner, directory))
             return [api.intersection(nodes) if name == "intersection_for" else api.group(nodes)]
         if name == "let":
-            inner = Scope(parent=scope)
-            for arg in call.args:
-                if arg.name is not None:
-                    inner.vars[arg.name] = self.expr(arg.value, inner)
+            inner = self.let_scope(call.args, scope, call.pos)
             return [api.group(self.run_body(call.children, inner, directory))]
         if name == "echo":
             self.echo(call.args, scope)
@@ -335,10 +355,22 @@ class Evaluator(Expressions):
             return []
         return [api.group(self.run_body(call.children, Scope(parent=scope), directory))]
 
+    def _child_index(self, call: ast.ModuleCall, scope: Scope) -> int | None:
+        """child(n)'s index (0 by default); None, with OpenSCAD's warning, when negative."""
+        args, _ = self.arguments(call.args, scope)
+        value = args[0] if args and isinstance(args[0], float) else 0.0
+        index = math.trunc(value) if math.isfinite(value) else 0
+        if index < 0:
+            self.warn(f"Negative child index ({index}) not allowed", call.pos)
+            return None
+        return index
+
     def children(self, call: ast.ModuleCall, scope: Scope, deprecated_child: bool = False) -> list[N.Node]:
         """children(...) as OpenSCAD selects them; the deprecated child(n) is children(n), n 0 by default."""
         frame = scope.frame()
         if frame is None:
+            if deprecated_child:
+                self._child_index(call, scope)
             return []
         statements, site, _ = frame.children
         body = self.body(statements, self.directory_of(call.pos))
@@ -349,8 +381,10 @@ class Evaluator(Expressions):
         for stmt in body.assignments:
             inner.vars[stmt.name] = self.expr(stmt.value, inner)
         if deprecated_child:
-            index = args[0] if args and isinstance(args[0], float) else 0.0
-            picked, single = [math.trunc(index)] if math.isfinite(index) else [0], True
+            index = self._child_index(call, scope)
+            if index is None:
+                return []
+            picked, single = [index], True
         elif not args:
             picked, single = list(range(count)), False
         elif isinstance(args[0], float):
@@ -359,16 +393,25 @@ class Evaluator(Expressions):
             picked, single = [v for v in args[0] if isinstance(v, float)], False
         elif isinstance(args[0], Range):
             picked, single = list(self.range_values(args[0], call.pos)), False
+            if len(picked) > 10000:
+                self.warn(f"Bad range parameter for children: too many elements ({len(picked)})", call.pos)
+                return []
         else:
             self.warn(f"Bad parameter type ({self._fmt.echo_repr(args[0])}) for children, only accept: "
-                      "empty, number, vector, range.", call.pos)
+                      "empty, number, vector, range", call.pos)
             return []
         nodes: list[N.Node] = []
         self.stack.append("children")
         try:
             for index in picked:
                 i = int(index)
-                if i < 0 or i >= count:
+                if deprecated_child and i >= count:
+                    self.warn(f"Child index ({i}) out of bounds ({count} children)", call.pos)
+                    continue
+                if i < 0:
+                    self.warn(f"Negative children index ({i}) not allowed", None)
+                    continue
+                if i >= count:
                     self.warn(f"Children index ({i}) out of bounds ({count} children)", None)
                     continue
                 nodes.extend(self.statement(body.instances[i], inner))
@@ -381,7 +424,7 @@ class Evaluator(Expressions):
     # ------------------------------------------------------------------ a whole file
 
     def run_file(self, tree: ast.File) -> Result:
-        self.root_scope: Scope = Scope(vars={**SPECIAL_DEFAULTS, "$preview": self.preview})
+        self.root_scope: Scope = Scope(vars={**SPECIAL_DEFAULTS, "$preview": self.preview, "PI": math.pi})
         top = Scope(parent=self.root_scope)
         directory = self.main_dir
         self.body(tree.body, directory)
@@ -389,6 +432,13 @@ class Evaluator(Expressions):
         self.result.nodes = self.root_nodes if self.root_nodes is not None else nodes
         return self.result
 
+
+
+def _is_literal(e: Any) -> bool:
+    """Whether an expression is a literal as OpenSCAD 2021.01 judges it (vectors of literals included)."""
+    if isinstance(e, (ast.Number, ast.String, ast.Bool, ast.Undef)):
+        return True
+    return isinstance(e, ast.Vector) and all(_is_literal(item) for item in e.items)
 
 
 def _in_big_stack(work: Callable[[], Result]) -> Result:

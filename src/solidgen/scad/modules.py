@@ -10,6 +10,7 @@ import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from solidgen import api
 from solidgen.csg import nodes as N
@@ -31,6 +32,7 @@ class BuiltinCall:
     params: dict[str, Value] = field(default_factory=dict)
     warn_args: Callable[[str], None] | None = None  # argument-binding warnings (default: warn)
     deprecate: Callable[[str], None] = field(default=lambda message: None)
+    directory: Path | None = None  # the calling file's folder: relative file names start there
 
     def bind(self, *names: str, also: tuple[str, ...] = ()) -> dict[str, Value]:
         """Positional arguments to `names` in order, then named ones ($ names left out).
@@ -163,7 +165,8 @@ def polyhedron(call: BuiltinCall) -> N.Node | None:
         faces_value = p["triangles"]
     faces = _index_lists(faces_value)
     if points is None:
-        call.warn(f"Unable to convert points = {call.show(p.get('points', UNDEF))} to a vector of coordinates")
+        # OpenSCAD 2021.01 keeps polyhedron(points = undef, ...) in the tree without a word;
+        # solidgen's nodes cannot hold that, so the node is left out (silently, as OpenSCAD is)
         return None
     return api.polyhedron(points, faces or (), convexity=_convexity(p.get("convexity", UNDEF)))
 
@@ -172,8 +175,7 @@ def polygon(call: BuiltinCall) -> N.Node | None:
     p = call.bind("points", "paths", "convexity")
     points = _points(p.get("points", UNDEF), 2)
     if points is None:
-        call.warn("Unable to convert points parameter to a vector of coordinates")
-        return None
+        return None  # kept by OpenSCAD as polygon(points = undef, ...), silently; see polyhedron()
     paths = _index_lists(p.get("paths", UNDEF))
     return api.polygon(points, paths, convexity=_convexity(p.get("convexity", UNDEF)))
 
@@ -190,8 +192,7 @@ def translate(call: BuiltinCall) -> N.Node:
     v = call.bind("v").get("v", UNDEF)
     found = vec(v, 3) or ((vec(v, 2) or ()) and vec(v, 2) + (0.0,))
     if not found:
-        if v is not UNDEF:
-            call.warn(f"Unable to convert translate({call.show(v)}) parameter to a vec3 or vec2 of numbers")
+        call.warn(f"Unable to convert translate({call.show(v)}) parameter to a vec3 or vec2 of numbers")
         found = (0.0, 0.0, 0.0)
     return api.translate(found, call.children)
 
@@ -205,8 +206,7 @@ def rotate(call: BuiltinCall) -> N.Node:
     if isinstance(a, float):
         axis = vec(v, 3)
         return api.rotate(a, call.children, v=axis if axis is not None else (0.0, 0.0, 1.0))
-    if call.args or call.kwargs:
-        call.warn(f"Problem converting rotate(a={call.show(a)}) parameter")
+    call.warn(f"Problem converting rotate(a={call.show(a)}) parameter")
     return api.rotate(0.0, call.children)
 
 
@@ -219,12 +219,16 @@ def scale(call: BuiltinCall) -> N.Node:
     elif vec(v, 2) is not None:
         factors = v + (1.0,)
     else:
+        call.warn(f"Unable to convert scale({call.show(v)}) parameter to a number, a vec3 or vec2 of numbers "
+                  "or a number")
         factors = (1.0, 1.0, 1.0)
     return api.scale(factors, call.children)
 
 
 def mirror(call: BuiltinCall) -> N.Node:
     v = call.bind("v").get("v", UNDEF)
+    if vec(v, 3) is None and vec(v, 2) is None:
+        call.warn(f"Unable to convert mirror({call.show(v)}) parameter to a vec3 or vec2 of numbers")
     normal = vec(v, 3) or ((vec(v, 2) or ()) and vec(v, 2) + (0.0,)) or (1.0, 0.0, 0.0)
     if not any(normal):
         return api.multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]], call.children)
@@ -320,9 +324,53 @@ def minkowski(call: BuiltinCall) -> N.Node:
     return api.minkowski(call.children, convexity=_convexity(call.bind("convexity").get("convexity", UNDEF), 0))
 
 
-def _unsupported(call: BuiltinCall) -> None:
-    call.warn(f"solidgen cannot make {call.name}() yet; it is left out of the model")
-    return None
+def text(call: BuiltinCall) -> N.Node:
+    p = call.bind("text", "size", "font", "direction", "language", "script", "halign", "valign", "spacing")
+
+    def word(name: str, default: str | None) -> str | None:
+        value = p.get(name, UNDEF)
+        return value if isinstance(value, str) else default
+
+    value = p.get("text", UNDEF)
+    shown = value if isinstance(value, str) else ("" if value is UNDEF else call.show(value))
+    size, spacing = num(p.get("size", UNDEF)), num(p.get("spacing", UNDEF))
+    return api.text(shown, 10.0 if size is None else size, word("font", ""),
+                    halign=word("halign", "left") or "left", valign=word("valign", "baseline") or "baseline",
+                    spacing=1.0 if spacing is None else spacing, direction=word("direction", "ltr") or "ltr",
+                    language=word("language", "en") or "en", script=word("script", None), **_specials(call))
+
+
+def _file(call: BuiltinCall, value: Value) -> str | None:
+    """A file argument resolved against the calling file's folder (None when not a string)."""
+    if not isinstance(value, str):
+        return None
+    path = Path(value)
+    if not path.is_absolute() and call.directory is not None:
+        path = call.directory / path
+    return str(path)
+
+
+def import_(call: BuiltinCall) -> N.Node | None:
+    p = call.bind("file", "layer", "convexity", "origin", "scale", also=("filename", "width", "height",
+                                                                        "center", "dpi"))
+    file = _file(call, p.get("file", p.get("filename", UNDEF)))
+    if file is None:
+        return None
+    layer = p.get("layer", UNDEF)
+    origin = vec(p.get("origin", UNDEF), 2)
+    scale_ = num(p.get("scale", UNDEF))
+    return api.load(file, layer=layer if isinstance(layer, str) else "", origin=origin or (0.0, 0.0),
+                    scale=1.0 if scale_ is None else scale_, convexity=_convexity(p.get("convexity", UNDEF)),
+                    **_specials(call))
+
+
+def surface(call: BuiltinCall) -> N.Node | None:
+    p = call.bind("file", "center", "invert", "convexity")
+    file = _file(call, p.get("file", UNDEF))
+    if file is None:
+        return None
+    return api.surface(file, _flag(p.get("center")), _flag(p.get("invert")),
+                       convexity=_convexity(p.get("convexity", UNDEF)))
 
 
 BUILTIN_MODULES: dict[str, Callable[[BuiltinCall], N.Node | None]] = {
@@ -334,7 +382,7 @@ BUILTIN_MODULES: dict[str, Callable[[BuiltinCall], N.Node | None]] = {
     "mirror": mirror, "multmatrix": multmatrix, "color": color, "resize": resize,
     "linear_extrude": linear_extrude, "rotate_extrude": rotate_extrude, "offset": offset,
     "projection": projection,
-    "text": _unsupported, "import": _unsupported, "surface": _unsupported,
+    "text": text, "import": import_, "surface": surface,
 }
 
 

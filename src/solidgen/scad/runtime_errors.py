@@ -9,7 +9,8 @@ class ScadRuntimeError(SolidgenError):
     """OpenSCAD stopped evaluating: failed assertion, recursion, resource limit.
 
     `str(error)` reads ``file:line:column: error: <reason>`` with the source line
-    and a caret; `openscad_text` is the ERROR line as OpenSCAD 2021.01 prints it.
+    and a caret; `openscad_text` is the ERROR line as OpenSCAD 2021.01 prints it, and
+    `trace` the TRACE lines it prints after it (the calls under way, innermost first).
 
     Args:
         reason: OpenSCAD's words, e.g. "Assertion '(x < 3)' failed".
@@ -25,6 +26,7 @@ class ScadRuntimeError(SolidgenError):
         self.column = column
         self.source_line = source_line
         self.log: list[str] = []
+        self.trace: list[str] = []  # OpenSCAD's TRACE lines: the calls under way, innermost first
         self.openscad_text = f"ERROR: {reason}" + (f" in file {file}, line {line}" if line else "")
         message = f"{file}:{line}:{column}: error: {reason}" if line else f"error: {reason}"
         if source_line is not None and column > 0:
