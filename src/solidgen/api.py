@@ -6,7 +6,6 @@ in Python; the special variables are the keywords `fn`, `fa`, `fs`.
 
 from __future__ import annotations
 
-import os
 import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -18,6 +17,7 @@ from solidgen.csg import nodes as N
 from solidgen.errors import GeometryWarning, InvalidArgument
 from solidgen.geom import transforms as T
 from solidgen.geom.tessellation import circle_points
+from solidgen.io.source import file_timestamp
 
 Number = float | int
 
@@ -356,28 +356,20 @@ def geometry(value, *, source: str = "") -> N.Node:
     return N.Geometry(value=value, source=source, dimension=dimension)
 
 
-def _timestamp(path: str) -> int:
-    """The file's modification time in whole seconds (OpenSCAD's `timestamp`), 0 if it is missing."""
-    try:
-        return int(os.stat(path).st_mtime)
-    except OSError:
-        return 0
-
-
 def load(file: str | Path, *, layer: str = "", origin: Sequence[Number] = (0, 0), scale: Number = 1,
          convexity: int = 1, fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     """OpenSCAD's import(): a mesh file (.stl .obj .off .ply .3mf .glb .amf), which must bound a
     solid, or a 2D drawing (.svg, .dxf; `layer`, `origin` and `scale` apply to DXF), read on evaluation."""
     path = str(Path(file).resolve())
     return N.Import(file=path, layer=str(layer), origin=_vec(origin, 2, "import origin"), scale=float(scale),
-                    convexity=int(convexity), fn=float(fn), fa=float(fa), fs=float(fs), timestamp=_timestamp(path))
+                    convexity=int(convexity), fn=float(fn), fa=float(fa), fs=float(fs), timestamp=file_timestamp(path))
 
 
 def surface(file: str | Path, center: bool = False, invert: bool = False, *, convexity: int = 1) -> N.Node:
     """OpenSCAD's surface(): the solid under a height map (.dat numbers or a PNG's brightness)."""
     path = str(Path(file).resolve())
     return N.Surface(file=path, center=bool(center), invert=bool(invert), convexity=int(convexity),
-                     timestamp=_timestamp(path))
+                     timestamp=file_timestamp(path))
 
 
 # -- .py model files ------------------------------------------------------------------------

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from solidgen.scad import ScadSyntaxError, parse
+from solidgen.scad.loader import read_source
 
 ROOT = Path("/usr/share/openscad")
 
@@ -32,15 +33,6 @@ REJECTED_THROUGH_INCLUDE = {
     "testdata/manual/issue214/bad-include-synerr.scad",
     "testdata/modulecache-tests/mainincludingerror.scad",
 }
-
-
-def read_source(path: Path) -> str:
-    """UTF-8, or Latin-1 where that fails (OpenSCAD's lexer reads bytes; 0xA0 is a space)."""
-    data = path.read_bytes()
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError:
-        return data.decode("latin-1")
 
 
 @pytest.mark.slow

@@ -18,6 +18,7 @@ import numpy as np
 
 from solidgen.csg import nodes as N
 from solidgen.geom.extrude import revolve_angle
+from solidgen.io.source import file_timestamp
 
 
 _SIX_DIGITS = Context(prec=6, rounding=ROUND_HALF_UP)
@@ -160,7 +161,7 @@ def _args(node: N.Node) -> str:
                 f"timestamp = {node.timestamp}")
     if isinstance(node, N.Geometry):
         return (f"file = {fmt(_shown_path(node.source))}, layer = \"\", origin = [0, 0], scale = 1, "
-                f"convexity = 1, $fn = 0, $fa = 12, $fs = 2, timestamp = {_timestamp(node.source)}")
+                f"convexity = 1, $fn = 0, $fa = 12, $fs = 2, timestamp = {file_timestamp(node.source)}")
     return ""
 
 

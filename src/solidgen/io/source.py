@@ -25,3 +25,11 @@ def read_input(path: str | os.PathLike) -> bytes:
     if not data or data.isspace():
         raise FileFormatError(path, "the file is empty")
     return data
+
+
+def file_timestamp(path: str | os.PathLike) -> int:
+    """The file's modification time in whole seconds (OpenSCAD's `timestamp` argument), 0 if missing."""
+    try:
+        return int(os.stat(path).st_mtime)
+    except OSError:
+        return 0

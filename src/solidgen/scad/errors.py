@@ -26,8 +26,11 @@ class ScadSyntaxError(SolidgenError):
         self.column = column
         self.reason = reason
         self.source_line = source_line
-        message = f"{file}:{line}:{column}: syntax error: {reason}"
-        if source_line is not None:
-            text = source_line.expandtabs(1)
-            message += f"\n    {text}\n    {' ' * (column - 1)}^"
-        super().__init__(message)
+        super().__init__(f"{file}:{line}:{column}: syntax error: {reason}" + caret(source_line, column))
+
+
+def caret(source_line: str | None, column: int) -> str:
+    """The source line and a caret under `column`, as lines to append to a message ('' when unknown)."""
+    if source_line is None or column < 1:
+        return ""
+    return f"\n    {source_line.expandtabs(1)}\n    {' ' * (column - 1)}^"

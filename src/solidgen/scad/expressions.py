@@ -17,7 +17,7 @@ from solidgen.scad import ast
 from solidgen.scad.context import MISSING, Scope, UserFunction
 from solidgen.scad.loader import read_source
 from solidgen.scad.runtime_errors import ScadRuntimeError
-from solidgen.scad.values import UNDEF, FunctionValue, Range, Value
+from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, type_name
 
 MAX_DEPTH = 3000            # nested user module/function calls before "Recursion detected"
 MAX_TAIL_CALLS = 1_000_000  # tail-recursive iterations of one call
@@ -42,21 +42,6 @@ def _ops() -> Any:
 def _format() -> Any:
     from solidgen.scad import format as fmt
     return fmt
-
-
-def _type_name(value: Value) -> str:
-    """A value's type as OpenSCAD names it in messages."""
-    if value is UNDEF:
-        return "undefined"
-    if isinstance(value, bool):
-        return "bool"
-    if isinstance(value, float):
-        return "number"
-    if isinstance(value, str):
-        return "string"
-    if isinstance(value, tuple):
-        return "vector"
-    return "range" if isinstance(value, Range) else "function"
 
 
 class Expressions:
@@ -438,7 +423,7 @@ class Expressions:
         callee = self.expr(e.callee, scope)
         if isinstance(callee, FunctionValue):
             return self.call_literal(callee, e.args, scope, e.pos)
-        self.warn(f"Can't call function on {_type_name(callee)}", e.pos)
+        self.warn(f"Can't call function on {type_name(callee)}", e.pos)
         return UNDEF
 
     def builtin_function(self, name: str) -> Callable[..., Value] | None:

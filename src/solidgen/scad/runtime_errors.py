@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from solidgen.errors import SolidgenError
+from solidgen.scad.errors import caret
 
 
 class ScadRuntimeError(SolidgenError):
@@ -29,6 +30,4 @@ class ScadRuntimeError(SolidgenError):
         self.trace: list[str] = []  # OpenSCAD's TRACE lines: the calls under way, innermost first
         self.openscad_text = f"ERROR: {reason}" + (f" in file {file}, line {line}" if line else "")
         message = f"{file}:{line}:{column}: error: {reason}" if line else f"error: {reason}"
-        if source_line is not None and column > 0:
-            message += f"\n    {source_line.expandtabs(1)}\n    {' ' * (column - 1)}^"
-        super().__init__(message)
+        super().__init__(message + caret(source_line, column))
