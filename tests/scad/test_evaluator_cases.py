@@ -415,3 +415,20 @@ def test_case_live_against_binary(name: str, tmp_path: Path) -> None:
     csg, log = run(name, source, tmp_path / "..")
     assert log == want_log
     assert csg == want_csg
+
+
+def test_range_and_function_comparisons_as_openscad():
+    """Recorded from openscad 2021.01: ranges order by begin, step and element count; empty ones are equal."""
+    from solidgen.scad.evaluator import evaluate_source
+
+    result = evaluate_source(
+        "f=function(x) x; g=function(y) y;\necho(f<g);\n"
+        "echo([0:3] > [0:3], [0:3] >= [0:3], [0:2] < [0:3], [1:3] > [0:3], [0:2:4] < [0:3:4], "
+        "[1:-1:3] == [-1:-1:1]);\n", filename="cmp.scad")
+    assert result.log == [
+        "WARNING: operation undefined (function < function) in file cmp.scad, line 2",
+        "ECHO: undef",
+        "WARNING: begin is smaller than the end, but step is negative in file cmp.scad, line 3",
+        "WARNING: begin is smaller than the end, but step is negative in file cmp.scad, line 3",
+        "ECHO: false, true, true, true, true, true",
+    ]

@@ -39,12 +39,10 @@ KNOWN_FAILING: dict[str, str] = {
     "errors-warnings": _DXF + "; builtin modules' conversion warnings not all written yet",
     "errors-warnings-included": _DXF + "; builtin modules' conversion warnings (rotate, cylinder, "
                                 "linear_extrude) not all written yet",
-    "function-literal-compare": "operators: comparing functions warns 'operation undefined (function < function)'",
     "include-recursive-test": _BINARY_ALSO_DIFFERS + " (it recurses until file handles run out); "
                               "we stop at the first self-include",
     "localfiles-test": _IMPORT + "; DEPRECATED reading files in linear_extrude/rotate_extrude",
     "norm-tests": _LAZY,
-    "operators-tests": "operators: comparing ranges (<, >, <=, >=) gives undef where OpenSCAD gives a bool",
     "ord-tests": _BINARY_ALSO_DIFFERS,
     "rands": "functions: rands() cannot reproduce OpenSCAD's random stream; " + _LAZY,
     "trig-tests": "functions: tan() of multiples of 30 degrees is not exact (sqrt(3)/3 comparisons)",

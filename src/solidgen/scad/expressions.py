@@ -17,7 +17,7 @@ from solidgen.scad import ast
 from solidgen.scad.context import MISSING, Scope, UserFunction
 from solidgen.scad.loader import read_source
 from solidgen.scad.runtime_errors import ScadRuntimeError
-from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, type_name
+from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, range_count, type_name
 
 MAX_DEPTH = 3000            # nested user module/function calls before "Recursion detected"
 MAX_TAIL_CALLS = 1_000_000  # tail-recursive iterations of one call
@@ -194,25 +194,8 @@ class Expressions:
             return iter(tuple(value))
         return iter(() if value is UNDEF else (value,))
 
-    @staticmethod
-    def range_count(r: Range) -> int:
-        """How many elements OpenSCAD 2021.01 finds in a range (UINT32_MAX for a bad one)."""
-        bad = 2**32 - 1
-        if any(math.isnan(x) for x in (r.start, r.step, r.end)):
-            return 0
-        if r.step == 0:
-            return 0 if r.start == r.end else bad
-        if (r.step > 0 and r.start > r.end) or (r.step < 0 and r.start < r.end):
-            return 0
-        if r.start == r.end or math.isinf(r.step):
-            return 1
-        if math.isinf(r.start) or math.isinf(r.end):
-            return bad
-        # nextafter: a quotient just below a whole number (0:1/93:1) still counts that number
-        return math.floor(math.nextafter((r.end - r.start) / r.step, math.inf)) + 1
-
     def range_values(self, r: Range, pos: ast.Pos) -> list[float]:
-        n = self.range_count(r)
+        n = range_count(r)
         if n > MAX_RANGE:
             self.warn(f"Bad range parameter in for statement: too many elements ({n})", pos)
             return []

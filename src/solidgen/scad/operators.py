@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, type_name
+from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, range_count, type_name
 
 __all__ = ["binary", "unary", "equals", "is_true", "div", "power", "fmod"]
 
@@ -59,7 +59,9 @@ def equals(a: Value, b: Value) -> bool:
     if isinstance(a, str) and isinstance(b, str):
         return a == b
     if isinstance(a, Range) and isinstance(b, Range):
-        return a.start == b.start and a.step == b.step and a.end == b.end
+        # OpenSCAD: empty ranges are equal; others by begin, step and element count.
+        n, m = range_count(a), range_count(b)
+        return n == m == 0 or (n > 0 and m > 0 and a.start == b.start and a.step == b.step and n == m)
     if isinstance(a, FunctionValue) or isinstance(b, FunctionValue):
         return a is b
     return a is UNDEF and b is UNDEF
@@ -210,8 +212,15 @@ def _less(a: Value, b: Value, op: str) -> object:
         return a >= b  # type: ignore[operator]
     if isinstance(a, tuple) and isinstance(b, tuple):
         return _lexicographic(a, b, op)
-    if a is UNDEF and b is UNDEF:
-        return _Undefined(f"operation undefined (undefined {op} undefined)")
+    if isinstance(a, Range) and isinstance(b, Range):
+        # OpenSCAD orders ranges by begin, then step, then element count; an empty one comes first.
+        n, m = range_count(a), range_count(b)
+        left = (0.0,) if n == 0 else (1.0, a.start, a.step, float(n))
+        right = (0.0,) if m == 0 else (1.0, b.start, b.step, float(m))
+        return _less(left, right, op)
+    if (a is UNDEF and b is UNDEF) or (isinstance(a, FunctionValue) and isinstance(b, FunctionValue)):
+        # OpenSCAD words these two cases the other way round.
+        return _Undefined(f"operation undefined ({type_name(a)} {op} {type_name(b)})")
     return _undefined(a, op, b)
 
 

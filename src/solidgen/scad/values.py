@@ -7,6 +7,7 @@ doubles); strings are `str`; vectors are `tuple`s of values; ranges are
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Union
 
@@ -39,6 +40,23 @@ class Range:
     start: float
     step: float
     end: float
+
+
+def range_count(r: Range) -> int:
+    """How many elements OpenSCAD 2021.01 finds in a range (UINT32_MAX for a bad one)."""
+    bad = 2**32 - 1
+    if any(math.isnan(x) for x in (r.start, r.step, r.end)):
+        return 0
+    if r.step == 0:
+        return 0 if r.start == r.end else bad
+    if (r.step > 0 and r.start > r.end) or (r.step < 0 and r.start < r.end):
+        return 0
+    if r.start == r.end or math.isinf(r.step):
+        return 1
+    if math.isinf(r.start) or math.isinf(r.end):
+        return bad
+    # nextafter: a quotient just below a whole number (0:1/93:1) still counts that number
+    return math.floor(math.nextafter((r.end - r.start) / r.step, math.inf)) + 1
 
 
 @dataclass(frozen=True, slots=True, eq=False)
