@@ -118,10 +118,10 @@ def _check(shape: Shape, area: float, vertices: int | None, bounds: tuple) -> No
 
 
 @needs_testdata
-@pytest.mark.parametrize("name", sorted(DXF_REFERENCE))
+@pytest.mark.parametrize("name", [
+    pytest.param(n, marks=[pytest.mark.xfail(strict=True, reason=DXF_KNOWN[n])] if n in DXF_KNOWN else [])
+    for n in sorted(DXF_REFERENCE)])
 def test_dxf_testdata_matches_openscad(name):
-    if name in DXF_KNOWN:
-        pytest.xfail(DXF_KNOWN[name])
     _check(load_shape(TESTDATA / "dxf" / name), *DXF_REFERENCE[name])
 
 

@@ -7,7 +7,6 @@ runs the binary again where it is installed.
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
 import subprocess
 from pathlib import Path
@@ -17,8 +16,6 @@ import pytest
 from solidgen.scad.evaluator import evaluate_source
 from solidgen.scad.runtime_errors import ScadRuntimeError
 
-NEEDS_FUNCTIONS: set = {'comprehensions'}
-HAVE_FUNCTIONS = importlib.util.find_spec("solidgen.scad.functions") is not None
 
 CASES: dict = {'assign_last_wins': {'source': 'echo(x);\na = 1;\necho(a=a, "s", [1,2.5,"x"], undef);\na = 2;\n',
                       'csg': '',
@@ -389,8 +386,6 @@ SLOW_CASES = {"recursion_function"}
 @pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_CASES else n
                                   for n in CASES])
 def test_case_matches_openscad(name: str, tmp_path: Path) -> None:
-    if name in NEEDS_FUNCTIONS and not HAVE_FUNCTIONS:
-        pytest.skip("solidgen.scad.functions is not there yet")
     case = CASES[name]
     csg, log = run(name, case["source"], tmp_path)
     assert log == expected_log(case["log"])
@@ -402,8 +397,6 @@ def test_case_matches_openscad(name: str, tmp_path: Path) -> None:
 def test_case_live_against_binary(name: str, tmp_path: Path) -> None:
     if shutil.which("openscad") is None:
         pytest.skip("openscad is not installed")
-    if name in NEEDS_FUNCTIONS and not HAVE_FUNCTIONS:
-        pytest.skip("solidgen.scad.functions is not there yet")
     source = CASES[name]["source"]
     path = tmp_path / f"{name}.scad"
     path.write_text(source)

@@ -38,11 +38,15 @@ def _nondeterministic(expr: str) -> bool:
     return expr.startswith("rands(") and expr.count(",") < 3
 
 
-@pytest.mark.parametrize(("expr", "expected"), [c for c in RECORDED if not _nondeterministic(c[0])],
-                         ids=[c[0] for c in RECORDED if not _nondeterministic(c[0])])
+def _recorded_params() -> list:
+    """The recorded cases; known differences run as strict xfails, so a fix makes them fail loudly."""
+    known = pytest.mark.xfail(strict=True, reason="known difference from OpenSCAD 2021.01")
+    return [pytest.param(*c, id=c[0], marks=[known] if c[0] in KNOWN_DIFFERENCES else [])
+            for c in RECORDED if not _nondeterministic(c[0])]
+
+
+@pytest.mark.parametrize(("expr", "expected"), _recorded_params())
 def test_functions_recorded(expr: str, expected: list[str]) -> None:
-    if expr in KNOWN_DIFFERENCES:
-        pytest.xfail("known difference from OpenSCAD 2021.01")
     assert oracle.run_ours(expr) == expected
 
 
