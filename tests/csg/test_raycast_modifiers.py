@@ -141,3 +141,23 @@ def test_background_inside_a_module_still_shows() -> None:
     changed = np.any(image != alone, axis=2)
     assert changed.sum() > 0.1 * W * H
     assert root.solid().volume() == pytest.approx(8)
+
+
+@pytest.mark.parametrize("ortho", [False, True])
+def test_bands_cast_side_by_side_give_the_same_picture(monkeypatch, ortho: bool) -> None:
+    import importlib
+
+    previewing = importlib.import_module("solidgen.csg.raycast.preview")
+    source = ("difference() { cube(20, center=true); #sphere(12, $fn=48); }\n"
+              "%translate([18, 0, 0]) cylinder(h=10, r=4);\n"
+              "translate([0, 18, 0]) rotate([30, 0, 0]) cube([6, 3, 9]);")
+    root = evaluate_source(source, preview=True).root
+    camera = Camera.from_openscad("0,0,0,55,0,25,140")
+    if ortho:
+        import dataclasses
+
+        camera = dataclasses.replace(camera, projection="ortho")
+    whole = preview(root, width=160, height=123, camera=camera)
+    monkeypatch.setattr(previewing, "_band_count", lambda rays, numba: 5)  # uneven bands of 123 rows
+    banded = preview(root, width=160, height=123, camera=camera)
+    np.testing.assert_array_equal(banded, whole)

@@ -165,6 +165,15 @@ def test_dangling_else_binds_to_the_inner_if():
     assert expr("[if (a) if (b) 1 else 2]") == Vector((LcIf(Var("a"), LcIf(Var("b"), n(1), n(2)), None),))
 
 
+def test_else_is_a_whole_word():
+    # OpenSCAD reads "elseundef" as one name, so after a comprehension's `if` it is a syntax error
+    with pytest.raises(ScadSyntaxError) as info:
+        parse("v = [for (i = [0:2]) if (i > 0) i elseundef];")
+    assert "unexpected 'elseundef'" in str(info.value) and "'else'" in str(info.value)
+    assert expr("[if (c) 1 else(2)]") == Vector((LcIf(Var("c"), n(1), n(2)),))
+    parse("if (true) cube(); elsecube();")  # a module call named elsecube
+
+
 def test_let_then_expression_is_a_let_expression():
     assert expr("[let (a = 1) a]") == Vector((Let((arg(n(1), "a"),), Var("a")),))
 

@@ -19,7 +19,8 @@ from solidgen.scad import ScadSyntaxError, fast_literals, fast_parser, parse
 from solidgen.scad.ast import Number, Vector
 from solidgen.scad.ast_exact import exact_key
 from solidgen.scad.loader import read_source
-from solidgen.scad.parser import _lark, parse_lalr
+from solidgen.scad.lark_parser import _lark
+from solidgen.scad.parser import parse_lalr
 
 ROOT = Path("/usr/share/openscad")
 BIG = "testdata/scad/issues/issue2342.scad"  # 3.2 MB: lark alone takes 10-20 s

@@ -51,6 +51,14 @@ def plain_preview_args(argv: list[str]) -> dict[str, object] | None:
     return found
 
 
+def render_plain_preview(*, model: Path, output: Path, define: list[str], preview: bool = True,
+                         camera: str | None = None, imgsize: str = "1024,768") -> None:
+    """What `render` does with the arguments `plain_preview_args` read (its defaults are render's)."""
+    from solidgen.cli.commands import render_model
+
+    render_model(model, output, define, camera=camera, imgsize=imgsize, edges=False, axes=False, preview=preview)
+
+
 def _frame_model(model: Path, params: dict[str, object], t: float | None):
     """The model's node with $t = t (.scad) or the parameter t (.py, read with `param("t", 0.0)`)."""
     from solidgen.cli.models import load_model

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import io
 import os
+import struct
+import zlib
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from PIL import Image
 
 from solidgen.errors import InvalidArgument
 from solidgen.io.atomic import atomic_write
@@ -18,10 +19,22 @@ from solidgen.render.picture import render
 
 
 def png_bytes(image: np.ndarray) -> bytes:
-    """PNG encoding of an (H, W, 3) uint8 picture."""
-    buffer = io.BytesIO()
-    Image.fromarray(_checked(image, "image")).save(buffer, format="PNG")
-    return buffer.getvalue()
+    """PNG encoding of an (H, W, 3) uint8 picture.
+
+    Written here with zlib rather than through Pillow: the format is three chunks, and a picture
+    from `solidgen render --preview` should not wait for Pillow's import.
+    """
+    rgb = _checked(image, "image")
+    height, width = rgb.shape[:2]
+    rows = np.zeros((height, 1 + 3 * width), np.uint8)  # each row starts with filter type 0 (none)
+    rows[:, 1:] = rgb.reshape(height, 3 * width)
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
+            + chunk(b"IEND", b""))
 
 
 def save_png(obj: Any, path: str | os.PathLike[str], *, width: int = 1024, height: int = 768,
@@ -51,6 +64,8 @@ def save_gif(frames: Sequence[np.ndarray], path: str | os.PathLike[str], fps: fl
         if f.shape != images[0].shape:
             raise InvalidArgument(f"frame {i} is {f.shape[1]}x{f.shape[0]}, but frame 0 is "
                                   f"{images[0].shape[1]}x{images[0].shape[0]}; all frames must be one size")
+    from PIL import Image
+
     pictures = [Image.fromarray(f) for f in images]
     buffer = io.BytesIO()
     options = {"loop": 0} if loop else {}

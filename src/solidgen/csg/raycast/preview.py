@@ -130,9 +130,36 @@ def preview(obj: Any, *, width: int = 1024, height: int = 768, camera: Camera | 
         camera = default_camera(scene, width=width, height=height)
     rays = camera_rays(camera, width * antialias, height * antialias)
     numba = uses_numba(scene, rays)
+    bands = _band_count(rays, numba)
+    if bands == 1:
+        image = _cast(scene, rays, bg, numba)
+    else:  # numpy lets go of the GIL in its loops: bands of rows cast side by side on the cores
+        from concurrent.futures import ThreadPoolExecutor
+
+        cuts = np.linspace(0, rays.height, bands + 1).round().astype(int)
+        with ThreadPoolExecutor(bands) as pool:
+            parts = pool.map(lambda k: _cast(scene, rays.band(cuts[k], cuts[k + 1]), bg, numba), range(bands))
+            image = np.concatenate(list(parts))
+    return np.round(_downsample(image, antialias) * 255).astype(np.uint8)
+
+
+BAND_PIXELS = 100_000  # fewer pixels than this per band are not worth a thread
+
+
+def _band_count(rays, numba: bool) -> int:
+    """How many bands of rows to cast in parallel: one per core for a large numpy cast (the numba
+    kernels are compiled without releasing the GIL, so they cast in one piece)."""
+    import os
+
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return 1 if numba else max(1, min(cores, 8, rays.count // BAND_PIXELS, rays.height))
+
+
+def _cast(scene: Scene, rays, bg: np.ndarray, numba: bool) -> np.ndarray:
+    """The lit (h, w, 3) float picture of `rays`, with the `%` and `#` subtrees blended over it."""
     hits = trace_scene(scene, rays, numba=numba)
     image = shade_hits(scene, hits, rays, bg, numba=numba)
     for subs, color in ((scene.backgrounds, BACKGROUND_OBJECT), (scene.highlights, HIGHLIGHT)):
         for sub in subs:
             blend_modifier(image, hits.depth, trace_scene(sub, rays, numba=numba), rays, color, numba=numba)
-    return np.round(_downsample(image, antialias) * 255).astype(np.uint8)
+    return image

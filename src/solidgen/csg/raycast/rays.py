@@ -26,6 +26,7 @@ class Rays:
     needed: direction sx * right + sy * up - back in perspective (from the
     eye), -back in ortho (from the eye plane, offset by distance * (sx, sy)).
     `t_min` is the nearest visible t (the near plane in perspective, -inf in ortho).
+    A band of a taller picture (`band`) holds its rows from `row0` of `image_height`.
     """
 
     camera: Camera
@@ -34,6 +35,13 @@ class Rays:
     t_min: float
     sx: np.ndarray
     sy: np.ndarray
+    row0: int = 0
+    image_height: int = 0  # 0: the rays are the whole picture
+
+    def band(self, start: int, stop: int) -> Rays:
+        """The rays of picture rows [start, stop), to be cast on their own (pixels count from `start`)."""
+        return Rays(self.camera, self.width, stop - start, self.t_min, self.sx, self.sy[start:stop],
+                    self.row0 + start, self.image_height or self.height)
 
     @property
     def count(self) -> int:
@@ -113,6 +121,7 @@ def pixel_rects(corners: np.ndarray, rays: Rays) -> Footprints:
     Conservative: a box reaching behind the near plane covers the whole picture.
     """
     w, h, cam = rays.width, rays.height, rays.camera
+    full = rays.image_height or h  # a band's corners project into the whole picture, then shift
     n = len(corners)
     if n == 0:
         return Footprints(np.zeros((0, 4), dtype=np.int64), np.zeros((0, 8)), np.zeros((0, 8)),
@@ -126,13 +135,13 @@ def pixel_rects(corners: np.ndarray, rays: Rays) -> Footprints:
         near = rays.t_min
         behind = (depth <= near).any(axis=1)
         safe = np.where(depth > near, depth, 1.0)
-        px = (x_eye / (safe * tan_half * w / h) + 1) * 0.5 * w
-        py = (1 - y_eye / (safe * tan_half)) * 0.5 * h
+        px = (x_eye / (safe * tan_half * w / full) + 1) * 0.5 * w
+        py = (1 - y_eye / (safe * tan_half)) * 0.5 * full - rays.row0
         all_behind = (depth <= near).all(axis=1)
     else:
         half = cam.distance * tan_half
-        px = (x_eye / (half * w / h) + 1) * 0.5 * w
-        py = (1 - y_eye / half) * 0.5 * h
+        px = (x_eye / (half * w / full) + 1) * 0.5 * w
+        py = (1 - y_eye / half) * 0.5 * full - rays.row0
         behind = np.zeros(n, dtype=bool)
         all_behind = behind
     # Pixel centres c + 0.5 inside [min, max] (with a little slack for rounding).
