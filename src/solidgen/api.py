@@ -18,7 +18,6 @@ from solidgen.csg import nodes as N
 from solidgen.errors import GeometryWarning, InvalidArgument
 from solidgen.geom import transforms as T
 from solidgen.geom.tessellation import circle_points
-from solidgen.io.source import file_timestamp
 
 if TYPE_CHECKING:
     from solidgen.render.camera import Camera
@@ -372,14 +371,14 @@ def load(file: str | Path, *, layer: str = "", origin: Sequence[Number] = (0, 0)
         raise InvalidArgument(f"import dpi must be a positive number, got {dpi!r}")
     return N.Import(file=path, layer=str(layer), origin=_vec(origin, 2, "import origin"), scale=float(scale),
                     center=bool(center), dpi=float(dpi),
-                    convexity=int(convexity), fn=float(fn), fa=float(fa), fs=float(fs), timestamp=file_timestamp(path))
+                    convexity=int(convexity), fn=float(fn), fa=float(fa), fs=float(fs), timestamp=_timestamp(path))
 
 
 def surface(file: str | Path, center: bool = False, invert: bool = False, *, convexity: int = 1) -> N.Node:
     """OpenSCAD's surface(): the solid under a height map (.dat numbers or a PNG's brightness)."""
     path = str(Path(file).resolve())
     return N.Surface(file=path, center=bool(center), invert=bool(invert), convexity=int(convexity),
-                     timestamp=file_timestamp(path))
+                     timestamp=_timestamp(path))
 
 
 # -- .py model files ------------------------------------------------------------------------
@@ -432,3 +431,9 @@ def preview(obj: N.Node, *, width: int = 1024, height: int = 768, camera: Camera
 
     return ray_cast(obj, width=width, height=height, camera=camera, background=background,
                     antialias=antialias)
+
+
+def _timestamp(path: str | Path) -> int:
+    from solidgen.io.source import file_timestamp  # imported here: solidgen.io loads the mesh types
+
+    return file_timestamp(path)

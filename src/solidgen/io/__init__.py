@@ -12,13 +12,16 @@ import inspect
 import os
 from pathlib import Path
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 from solidgen.errors import InvalidArgument
-from solidgen.geom.mesh import Mesh
-from solidgen.geom.shape import Shape
-from solidgen.geom.solid import Solid
 from solidgen.io.atomic import atomic_open, atomic_write
 from solidgen.io.source import read_input
+
+if TYPE_CHECKING:  # the value types load with the first save or load, not with solidgen.io.atomic
+    from solidgen.geom.mesh import Mesh
+    from solidgen.geom.shape import Shape
+    from solidgen.geom.solid import Solid
 
 __all__ = ["MESH_SUFFIXES", "READ_SUFFIXES", "SHAPE_READ_SUFFIXES", "SHAPE_SUFFIXES", "atomic_open",
            "atomic_write", "load", "load_shape", "save"]
@@ -56,6 +59,8 @@ def save(obj: Mesh | Solid | Shape, path: str | os.PathLike, **options: object) 
         module = _module(_MESH_MODULES[suffix])
         data = _call_encoder(module, suffix, _as_mesh(obj, suffix), options)
     elif suffix in _SHAPE_MODULES:
+        from solidgen.geom.shape import Shape
+
         if not isinstance(obj, Shape):
             raise InvalidArgument(
                 f"{suffix} holds 2D shapes, not a {type(obj).__name__}; "
@@ -124,6 +129,10 @@ def _module(name: str) -> ModuleType:
 
 
 def _as_mesh(obj: object, suffix: str) -> Mesh:
+    from solidgen.geom.mesh import Mesh
+    from solidgen.geom.shape import Shape
+    from solidgen.geom.solid import Solid
+
     if isinstance(obj, Mesh):
         return obj
     if isinstance(obj, Solid):
