@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from solidgen.cli.models import load_model, parse_defines
+from solidgen.cli.scad_options import OpenScadFlags
 from solidgen.errors import SolidgenError
+
+if TYPE_CHECKING:
+    from solidgen.render.camera import Camera
 
 
 def parse_imgsize(text: str) -> tuple[int, int]:
@@ -20,13 +26,29 @@ def parse_imgsize(text: str) -> tuple[int, int]:
 
 def render_model(model: Path, output: Path, defines: list[str], *, camera: str | None,
                  imgsize: str, edges: bool, axes: bool, preview: bool = False,
-                 animate: int | None = None) -> None:
+                 animate: int | None = None, scad: OpenScadFlags | None = None,
+                 export_format: str | None = None) -> None:
     """Evaluate `model` and write `output`; a picture when the suffix is .png.
 
-    With `preview` (or `animate`) the picture is ray cast from the CSG tree instead.
+    With `preview` (or `animate`) the picture is ray cast from the CSG tree instead. A .scad
+    model runs as `openscad` runs it with `scad`'s flags (-D values are OpenSCAD expressions).
     """
-    suffix = output.suffix.lower()
+    suffix = output_suffix(output, export_format)
     width, height = parse_imgsize(imgsize)
+    if scad is not None:
+        edges, axes = edges or "edges" in scad.view, axes or "axes" in scad.view
+    projection = scad.projection if scad is not None else None
+    if model.suffix.lower() != ".scad" and scad is not None and scad.scad_only():
+        raise SolidgenError(f"{', '.join(scad.scad_only())} apply to .scad models (OpenSCAD's flags), "
+                            f"not to {model.name}")
+    scad_run = model.suffix.lower() == ".scad" and scad is not None and scad.needs_own_run()
+    if preview and animate is None and scad_run:  # a preview with -p/-P, --hardwarnings, -q or -d
+        flags = replace(scad, defines=list(defines))
+        _render_scad(model, output, suffix, flags, camera=camera, width=width, height=height, edges=edges,
+                     axes=axes, ray_cast=True)
+        return
+    if animate is not None and scad_run:
+        raise SolidgenError("--animate takes -D but not -p/-P, --hardwarnings, -q or -d")
     if preview or animate is not None:
         from solidgen.cli import preview as previewing
 
@@ -37,27 +59,147 @@ def render_model(model: Path, output: Path, defines: list[str], *, camera: str |
             previewing.write_preview(model, output, parse_defines(defines), camera=camera, width=width,
                                      height=height)
         return
+    if model.suffix.lower() == ".scad":
+        flags = replace(scad or OpenScadFlags(), defines=list(defines))
+        _render_scad(model, output, suffix, flags, camera=camera, width=width, height=height, edges=edges,
+                     axes=axes, ascii_stl=_ascii_stl(export_format))
+        return
+    if suffix == ".echo":
+        raise SolidgenError(f"{output}: .echo output is OpenSCAD's message text; it needs a .scad model, "
+                            f"not {model.suffix or model.name}")
+    from solidgen.csg.nodes import Node
+
+    value = load_model(model, parse_defines(defines))
+    if suffix == ".csg" and not isinstance(value, Node):
+        raise SolidgenError(f"{model} is not a watertight solid, so it has no CSG tree to dump")
+    _write(value, output, suffix, camera=camera, width=width, height=height, edges=edges, axes=axes,
+           projection=projection, ascii_stl=_ascii_stl(export_format),
+           fit=(scad.viewall, scad.autocenter) if scad is not None else (False, False))
+
+
+def _ascii_stl(export_format: str | None) -> bool:
+    """`--export-format asciistl` (openscad's default STL; solidgen writes binary unless asked)."""
+    return export_format is not None and export_format.lower().lstrip(".") == "asciistl"
+
+
+def output_suffix(output: Path, export_format: str | None) -> str:
+    """The output format: `--export-format` (OpenSCAD's names) or else the file's suffix."""
+    if export_format is None:
+        return output.suffix.lower()
+    name = export_format.lower().lstrip(".")
+    name = {"binstl": "stl", "asciistl": "stl"}.get(name, name)
+    return f".{name}"
+
+
+def _write(value, output: Path, suffix: str, *, camera: str | None, width: int, height: int,
+           edges: bool, axes: bool, projection: str | None = None, ascii_stl: bool = False,
+           fit: tuple[bool, bool] = (False, False)) -> None:
+    """Write a node or mesh in the format `suffix` names (which may differ from the file's own)."""
     from solidgen.csg.nodes import Node
     from solidgen.export import save
 
-    if model.suffix.lower() == ".scad" and suffix == ".csg":
-        # OpenSCAD's own .csg: the file's top-level nodes, with its # and % marks.
-        from solidgen.cli.models import run_scad
-        from solidgen.io.atomic import atomic_write
-
-        atomic_write(output, run_scad(model, parse_defines(defines), preview=True).csg() + "\n")
+    target = output if output.suffix.lower() == suffix else output.with_name(output.name + suffix)
+    if target != output:  # --export-format: write under the format's suffix, then take the asked name
+        _write_renamed(value, output, target, suffix, camera=camera, width=width, height=height, edges=edges,
+                       axes=axes, projection=projection, ascii_stl=ascii_stl, fit=fit)
         return
-    value = load_model(model, parse_defines(defines))
     if suffix == ".png":
-        from solidgen.render import Camera
 
-        cam = Camera.from_openscad(camera) if camera else None
         geometry = value.evaluate() if isinstance(value, Node) else value
+        cam = picture_camera(camera, geometry, width=width, height=height, projection=projection,
+                             viewall=fit[0], autocenter=fit[1])
         save(geometry, output, width=width, height=height, camera=cam, edges=edges, axes=axes)
         return
-    if suffix == ".csg" and not isinstance(value, Node):
-        raise SolidgenError(f"{model} is not a watertight solid, so it has no CSG tree to dump")
-    save(value, output)
+    if suffix == ".amf":  # solidgen.io reads AMF only; openscad's scripts ask for it
+        from solidgen.cli.amf_output import save_amf
+
+        save_amf(value.evaluate() if isinstance(value, Node) else value, output)
+        return
+    save(value, output, **({"ascii": True} if ascii_stl and suffix == ".stl" else {}))
+
+
+def picture_camera(camera: str | None, geometry: object, *, width: int, height: int, projection: str | None,
+                   viewall: bool = False, autocenter: bool = False) -> Camera | None:
+    """The camera of a picture: `--camera` as given, changed by `--viewall` / `--autocenter` as
+    openscad changes a gimbal camera (the distance whose sphere holds the model's bounding box;
+    the model's centre looked at); None (solidgen's framing of the whole model) without one."""
+    import math
+
+    import numpy as np
+
+    from solidgen.render import Camera
+    from solidgen.render.camera import DEFAULT_FOV
+
+    kind = projection or "perspective"
+    lo, hi = (np.pad(np.asarray(b, dtype=float), (0, 3 - len(b))) for b in geometry.bounds())
+    if not camera:
+        return Camera.frame(lo, hi, width=width, height=height, projection=kind) if projection else None
+    cam = Camera.from_openscad(camera, projection=kind)
+    values = [float(v) for v in camera.split(",")]
+    if len(values) != 7 or not (viewall or autocenter):
+        return cam
+    center, distance, middle = np.array(values[:3]), values[6], (lo + hi) / 2
+    if autocenter:
+        center = middle
+    if viewall:
+        radius = float(np.linalg.norm(middle - center) + np.linalg.norm(hi - lo) / 2)
+        distance = max(radius, 1e-9) / math.sin(math.radians(DEFAULT_FOV / 2))
+    return Camera.gimbal(center, values[3:6], distance, projection=kind)
+
+
+def _write_renamed(value, output: Path, target: Path, suffix: str, **options) -> None:
+    import os
+    import tempfile
+
+    with tempfile.TemporaryDirectory(dir=output.resolve().parent) as folder:
+        temporary = Path(folder) / f"out{suffix}"
+        _write(value, temporary, suffix, **options)
+        os.replace(temporary, output)
+
+
+def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *, camera: str | None,
+                 width: int, height: int, edges: bool, axes: bool, ray_cast: bool = False,
+                 ascii_stl: bool = False) -> None:
+    """A .scad file as `openscad -o OUTPUT` makes it: messages (or the .echo file), output, exit code."""
+    import sys
+
+    from solidgen.cli import scad_options
+    from solidgen.io.atomic import atomic_write
+
+    known = (".echo", ".csg", ".png", ".stl", ".off", ".obj", ".3mf", ".amf", ".ply", ".glb", ".svg", ".dxf")
+    if suffix not in known:
+        raise SolidgenError(f"{output}: unknown output format {suffix!r}; expected one of {', '.join(known)}")
+    if ray_cast and suffix != ".png":
+        raise SolidgenError(f"--preview draws a picture: the output must be .png, got {output.name}")
+    run = scad_options.run_making(model, flags, preview=ray_cast or suffix in (".echo", ".csg"))
+    lines = scad_options.quiet_lines(run.lines) if flags.quiet else run.lines
+    if suffix == ".echo":
+        atomic_write(output, scad_options.echo_text(lines))  # openscad writes it even for a parse error
+        scad_options.write_deps(run, model, output, flags)
+        if run.stopped == "syntax":
+            raise SystemExit(1)
+        return
+    if run.syntax_error is not None:
+        raise run.syntax_error  # file:line:column with the line and a caret (the .echo file has openscad's words)
+    for line in lines:
+        print(line, file=sys.stderr)
+    if suffix == ".csg":
+        # openscad writes the tree of a stopped run as an empty one, and exits 0
+        atomic_write(output, (run.result.csg() if run.stopped is None else "") + "\n")
+    elif run.stopped is not None or not run.result.nodes:
+        print("Current top level object is empty.", file=sys.stderr)  # openscad's words, and exit 1
+        raise SystemExit(1)
+    elif ray_cast:
+        from solidgen.csg.raycast import preview
+        from solidgen.render.camera import Camera
+        from solidgen.render.files import png_bytes
+
+        cam = Camera.from_openscad(camera, projection=flags.projection or "perspective") if camera else None
+        atomic_write(output, png_bytes(preview(run.result.root, width=width, height=height, camera=cam)))
+    else:
+        _write(run.result.root, output, suffix, camera=camera, width=width, height=height, edges=edges,
+               axes=axes, projection=flags.projection, ascii_stl=ascii_stl, fit=(flags.viewall, flags.autocenter))
+    scad_options.write_deps(run, model, output, flags)
 
 
 def _solid_report(value) -> dict[str, str]:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-import warnings
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -12,7 +10,6 @@ import typer
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   pretty_exceptions_enable=False,
                   help="Procedural solid modeling: render, inspect and convert models.")
-_state = {"debug": False}
 
 
 def _version(value: bool) -> None:
@@ -29,15 +26,19 @@ def _root(
     version: Annotated[Optional[bool], typer.Option("--version", callback=_version, is_eager=True,
                                                     help="Print the version and exit.")] = None,
 ) -> None:
-    _state["debug"] = debug
+    from solidgen.cli.entry import DEBUG
+
+    DEBUG["on"] = debug
 
 
 @app.command()
 def render(
     model: Annotated[Path, typer.Argument(help="A .py or .scad model, or a mesh file (.stl .obj .off .ply .3mf .glb .amf).")],
     output: Annotated[Path, typer.Option("-o", "--output", help="Output file; its suffix picks the format: "
-                                         ".stl .obj .off .ply .3mf .glb .png .svg .dxf .csg")],
-    define: Annotated[Optional[list[str]], typer.Option("-D", help="Model parameter name=value (repeatable).")] = None,
+                                         ".stl .off .obj .3mf .amf .ply .glb (3D), .svg .dxf (2D), .csg (tree), "
+                                         ".echo (OpenSCAD's ECHO/WARNING/ERROR text, .scad only), .png")],
+    define: Annotated[Optional[list[str]], typer.Option("-D", help="Model parameter name=value (repeatable); for "
+                                                        ".scad an OpenSCAD expression, for .py a Python literal.")] = None,
     camera: Annotated[Optional[str], typer.Option(help="OpenSCAD camera: tx,ty,tz,rx,ry,rz,dist or "
                                                   "ex,ey,ez,cx,cy,cz.")] = None,
     imgsize: Annotated[str, typer.Option(help="Picture size W,H.")] = "1024,768",
@@ -47,12 +48,47 @@ def render(
                                           "evaluating booleans (OpenSCAD's F5 preview).")] = False,
     animate: Annotated[Optional[int], typer.Option("--animate", help="Preview N frames at $t = i/N "
                                                    "(.py: param('t')) into a .gif, or numbered .png files.")] = None,
+    param_file: Annotated[Optional[Path], typer.Option("-p", help="OpenSCAD customizer parameter file (.json).")] = None,
+    param_set: Annotated[Optional[str], typer.Option("-P", help="The parameter set of -p to apply.")] = None,
+    hardwarnings: Annotated[bool, typer.Option("--hardwarnings", help="Stop at the first WARNING (.scad).")] = False,
+    check_parameters: Annotated[Optional[str], typer.Option("--check-parameters", metavar="true|false",
+                                                            help="Accepted for openscad's scripts; solidgen "
+                                                            "always warns of unknown arguments (true).")] = None,
+    check_parameter_ranges: Annotated[Optional[str], typer.Option("--check-parameter-ranges", metavar="true|false",
+                                                                  help="Accepted for openscad's scripts; "
+                                                                  "builtins' ranges are not checked.")] = None,
+    quiet: Annotated[bool, typer.Option("-q", "--quiet", help="Print only ERROR lines (.scad).")] = False,
+    deps_file: Annotated[Optional[Path], typer.Option("-d", help="Write a Makefile rule listing the files the "
+                                                      "model read (.scad).")] = None,
+    make_command: Annotated[Optional[str], typer.Option("-m", help="Run 'CMD FILE' to make each imported "
+                                                        "file that is missing, then render (.scad).")] = None,
+    export_format: Annotated[Optional[str], typer.Option("--export-format", help="Output format regardless of "
+                                                         "OUTPUT's suffix (stl, binstl, off, ..., echo).")] = None,
+    full_render: Annotated[bool, typer.Option("--render", help="A .png of the evaluated geometry (the default "
+                                              "unless --preview).")] = False,
+    viewall: Annotated[bool, typer.Option("--viewall", help="Fit the whole model in the picture (the default).")] = False,
+    autocenter: Annotated[bool, typer.Option("--autocenter", help="Look at the model's centre (the default).")] = False,
+    colorscheme: Annotated[Optional[str], typer.Option("--colorscheme", help="Accepted for openscad's scripts; "
+                                                       "pictures use solidgen's colours.")] = None,
+    projection: Annotated[Optional[str], typer.Option("--projection", metavar="o|p",
+                                                      help="o(rtho) or p(erspective) camera for pictures.")] = None,
+    view: Annotated[Optional[str], typer.Option("--view", help="openscad's view options, comma separated: axes and "
+                                                "edges are drawn; crosshairs, scales, wireframe accepted.")] = None,
 ) -> None:
-    """Evaluate MODEL and write it to OUTPUT (a mesh, a 2D drawing, a .csg tree or a PNG picture)."""
-    from solidgen.cli.commands import render_model
+    """Evaluate MODEL and write it to OUTPUT (a mesh, a 2D drawing, a .csg tree, .echo text or a PNG).
 
+    Takes openscad's command line too (solidgen render -o out.stl in.scad -D 'x=[1,2]*2').
+    """
+    from solidgen.cli.commands import render_model
+    from solidgen.cli.scad_options import flags_from_options
+
+    scad = flags_from_options(param_file=param_file, param_set=param_set, hardwarnings=hardwarnings,
+                              check_parameters=check_parameters, check_parameter_ranges=check_parameter_ranges,
+                              quiet=quiet, deps_file=deps_file, make_command=make_command, render=full_render,
+                              preview=preview, viewall=viewall, autocenter=autocenter, colorscheme=colorscheme,
+                              projection=projection, view=view)
     render_model(model, output, define or [], camera=camera, imgsize=imgsize, edges=edges, axes=axes,
-                 preview=preview, animate=animate)
+                 preview=preview, animate=animate, scad=scad, export_format=export_format)
 
 
 @app.command()
@@ -386,40 +422,11 @@ def tetra(
 
 
 def main() -> None:
-    """Entry point: run the app, turning solidgen's errors into one-line messages and exit code 1."""
-    from solidgen.errors import GeometryWarning, SolidgenError
+    """Entry point (also `python -m solidgen.cli.main`): see solidgen.cli.entry."""
+    from solidgen.cli.entry import main as entry_main
 
-    def show_warning(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001
-        if issubclass(category, GeometryWarning):
-            print(f"WARNING: {message}", file=sys.stderr)
-        else:
-            print(warnings.formatwarning(message, category, filename, lineno, line), end="", file=sys.stderr)
+    entry_main()
 
-    warnings.showwarning = show_warning
-    from solidgen.cli.preview import plain_preview_args
-
-    plain = plain_preview_args(sys.argv[1:])  # a plain preview skips typer's pydantic coercion (~0.1 s)
-    if sys.argv[1:] == ["--version"]:  # so does the version
-        from solidgen import __version__
-
-        print(f"solidgen {__version__}")
-        return
-    try:
-        if plain is not None:
-            render(**plain)  # type: ignore[arg-type]
-            return
-        app()  # standalone: click reports usage errors itself, with exit code 2
-    except SolidgenError as err:
-        if _state["debug"]:
-            raise
-        print(f"ERROR: {err}", file=sys.stderr)
-        sys.exit(1)
-    except Exception as err:  # a bug of ours: one line unless --debug
-        if _state["debug"]:
-            raise
-        print(f"ERROR: internal error: {type(err).__name__}: {err} (run with --debug for the traceback)",
-              file=sys.stderr)
-        sys.exit(1)
 
 if __name__ == "__main__":
     main()

@@ -17,7 +17,16 @@ class ModelScriptError(SolidgenError):
 MESH_INPUTS = (".stl", ".obj", ".off", ".ply", ".3mf", ".glb", ".amf")
 
 
-def parse_defines(defines: list[str]) -> dict[str, object]:
+class Defines(dict):
+    """`-D` values as Python literals (for .py models), keeping the texts they came from, which a
+    .scad model reads as OpenSCAD assignments (`x=[1,2]*2` is an expression there, not a string)."""
+
+    def __init__(self, values: dict[str, object], texts: list[str]) -> None:
+        super().__init__(values)
+        self.texts = texts
+
+
+def parse_defines(defines: list[str]) -> Defines:
     """`-D name=value` pairs; values are Python literals where they parse, else strings."""
     out: dict[str, object] = {}
     for item in defines:
@@ -29,7 +38,7 @@ def parse_defines(defines: list[str]) -> dict[str, object]:
             out[name] = ast.literal_eval(text.strip())
         except (ValueError, SyntaxError):
             out[name] = text.strip()
-    return out
+    return Defines(out, list(defines))
 
 
 def _user_traceback(err: BaseException, script: Path) -> str:
@@ -101,23 +110,32 @@ def scad_value(value: object) -> object:
 def run_scad(path: Path, params: dict[str, object], *, preview: bool = False):
     """Evaluate a .scad file as `openscad` does, printing its ECHO and WARNING lines to stderr.
 
-    `preview` sets $preview (openscad sets it true when it writes a .csg tree).
+    `params` from `parse_defines` are applied as openscad applies `-D` (OpenSCAD expressions);
+    others (a plain dict) as values. `preview` sets $preview (openscad sets it true when it
+    writes a .csg tree). A run OpenSCAD would stop prints its ERROR and TRACE lines and exits 1.
     """
     import sys
 
-    from solidgen.scad.evaluator import evaluate_file
-    from solidgen.scad.runtime_errors import ScadRuntimeError
+    from solidgen.cli.scad_options import OpenScadFlags, run
 
-    defines = {name: scad_value(value) for name, value in params.items()}
-    try:
-        result = evaluate_file(path, defines=defines, preview=preview)
-    except ScadRuntimeError as err:
-        for line in err.log:
-            print(line, file=sys.stderr)
-        raise
-    for line in result.log:
+    if isinstance(params, Defines):
+        outcome = run(path, OpenScadFlags(defines=params.texts), preview=preview)
+    else:
+        defines = {name: scad_value(value) for name, value in params.items()}
+        outcome = run(path, OpenScadFlags(), preview=preview, values=defines)
+    if outcome.syntax_error is not None:
+        raise outcome.syntax_error
+    lines = outcome.lines
+    if outcome.stopped is not None:
+        from solidgen.cli.scad_options import ScadStopped
+
+        stop = ScadStopped.from_lines(lines)
+        lines = lines[:stop.printed]
+    for line in lines:
         print(line, file=sys.stderr)
-    return result
+    if outcome.stopped is not None:
+        raise stop
+    return outcome.result
 
 
 def load_model(path: str | Path, params: dict[str, object] | None = None):
