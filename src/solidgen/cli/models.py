@@ -107,22 +107,23 @@ def scad_value(value: object) -> object:
     return str(value)
 
 
-def run_scad(path: Path, params: dict[str, object], *, preview: bool = False):
+def run_scad(path: Path, params: dict[str, object], *, preview: bool = False,
+             values: dict[str, object] | None = None):
     """Evaluate a .scad file as `openscad` does, printing its ECHO and WARNING lines to stderr.
 
     `params` from `parse_defines` are applied as openscad applies `-D` (OpenSCAD expressions);
     others (a plain dict) as values. `preview` sets $preview (openscad sets it true when it
-    writes a .csg tree). A run OpenSCAD would stop prints its ERROR and TRACE lines and exits 1.
+    writes a .csg tree); `values` are set before the file runs (an animation frame's $t). A run OpenSCAD would stop prints its ERROR and TRACE lines and exits 1.
     """
     import sys
 
     from solidgen.cli.scad_options import OpenScadFlags, run
 
     if isinstance(params, Defines):
-        outcome = run(path, OpenScadFlags(defines=params.texts), preview=preview)
+        outcome = run(path, OpenScadFlags(defines=params.texts), preview=preview, values=values)
     else:
         defines = {name: scad_value(value) for name, value in params.items()}
-        outcome = run(path, OpenScadFlags(), preview=preview, values=defines)
+        outcome = run(path, OpenScadFlags(), preview=preview, values={**defines, **(values or {})})
     if outcome.syntax_error is not None:
         raise outcome.syntax_error
     lines = outcome.lines

@@ -65,15 +65,10 @@ def _frame_model(model: Path, params: dict[str, object], t: float | None):
 
     if t is None:
         return load_model(model, params)
-    if model.suffix.lower() == ".scad":
-        from solidgen.cli.models import scad_value
+    if model.suffix.lower() == ".scad":  # each frame prints its ECHO lines, as openscad's animation does
+        from solidgen.cli.models import run_scad
 
-        defines = {name: scad_value(value) for name, value in params.items()}
-        if not model.exists():
-            raise SolidgenError(f"{model}: no such file")
-        from solidgen.scad.evaluator import evaluate_file
-
-        return evaluate_file(model, defines={**defines, "$t": float(t)}, preview=True).root
+        return run_scad(model, params, preview=True, values={"$t": float(t)}).root
     if model.suffix.lower() == ".py":
         return load_model(model, {**params, "t": float(t)})
     raise SolidgenError(f"--animate needs a .scad or .py model (one that reads $t or param('t')), got {model}")
