@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 from solidgen.scad import ast
@@ -31,6 +32,8 @@ class UserFunction:
 
     definition: ast.FunctionDef
     scope: Scope
+    # the used library's file scope `scope` lies in (None: none), found on the first call
+    library: Any = MISSING
 
 
 class Scope:
@@ -41,7 +44,7 @@ class Scope:
     loop iteration and let(), so construction cost shows in function-heavy libraries.
     """
 
-    __slots__ = ("caller", "children", "functions", "modules", "parent", "vars")
+    __slots__ = ("caller", "children", "functions", "home", "modules", "parent", "vars")
 
     def __init__(self, parent: Scope | None = None, caller: Scope | None = None,
                  vars: dict[str, Value] | None = None, functions: dict[str, UserFunction] | None = None,
@@ -52,6 +55,7 @@ class Scope:
         self.functions: dict[str, UserFunction] = {} if functions is None else functions
         self.modules: dict[str, UserModule] = {} if modules is None else modules
         self.children = children  # for a module's frame: (statements, call-site scope)
+        self.home: Scope | None = self  # where a search for a function or module starts (see LocalScope)
 
     def lookup(self, name: str) -> Value:
         """The variable's value, or MISSING when no scope defines it."""
@@ -76,7 +80,7 @@ class Scope:
         return UNDEF if value is MISSING else value
 
     def function(self, name: str) -> UserFunction | None:
-        scope: Scope | None = self
+        scope: Scope | None = self.home
         while scope is not None:
             found = scope.functions.get(name)
             if found is not None:
@@ -101,3 +105,26 @@ class Scope:
                 return scope
             scope = scope.parent
         return None
+
+
+_NO_DEFINITIONS: Any = MappingProxyType({})  # read-only: a LocalScope never holds definitions
+
+
+class LocalScope(Scope):
+    """A scope of variables only: a function call's frame, a let(), a list comprehension's loop.
+
+    It holds no definitions (its `functions` and `modules` are one shared read-only empty
+    mapping, class attributes that cannot be assigned), and `home` is its nearest ancestor
+    that can: a function's name resolves from there. Expressions make millions of these.
+    """
+
+    __slots__ = ()
+    functions = _NO_DEFINITIONS
+    modules = _NO_DEFINITIONS
+    children = None
+
+    def __init__(self, parent: Scope | None, vars: dict[str, Value], caller: Scope | None = None) -> None:
+        self.parent = parent
+        self.caller = caller
+        self.vars = vars
+        self.home = None if parent is None else parent.home

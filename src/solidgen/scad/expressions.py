@@ -1,45 +1,33 @@
-"""Expression evaluation for the OpenSCAD evaluator: values, list comprehensions, function calls.
+"""Expression evaluation for the OpenSCAD evaluator: messages, argument binding, loops, echo/assert.
 
 `Expressions` is the half of `Evaluator` that turns an ast expression into a
-Value in a Scope: argument binding, ranges and loops, echo/assert, user and
-builtin function calls (a tail call of the function itself runs as a loop).
+Value in a Scope. Expressions themselves run as closures built once per node
+(solidgen.scad.compiled); this class holds the evaluator state they share
+(messages, the call stack and depth, the names in use) and the binding and
+looping the module half (evaluator.py) uses too.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Iterator
-from functools import partial
 from pathlib import Path
 from typing import Any
 
 from solidgen.scad import ast
 from solidgen.scad.compiled import Compiler
-from solidgen.scad.context import MISSING, Scope, UserFunction
+from solidgen.scad.context import MISSING, Scope
+from solidgen.scad.limits import (  # noqa: F401 (re-exported)
+    MAX_DEPTH,
+    MAX_LOOP,
+    MAX_RANGE,
+    MAX_TAIL_CALLS,
+    MAX_TRACE,
+)
 from solidgen.scad.loader import read_source
 from solidgen.scad.runtime_errors import ScadRuntimeError
-from solidgen.scad.values import (
-    UNDEF,
-    FunctionValue,
-    Range,
-    Value,
-    range_count,
-    type_name,
-)
-
-MAX_DEPTH = 3000            # nested user module/function calls before "Recursion detected"
-MAX_TAIL_CALLS = 1_000_000  # tail-recursive iterations of one call
-MAX_RANGE = 10_000_000      # elements one range may expand to
-MAX_TRACE = 5               # calls an ERROR's TRACE lines name
-MAX_LOOP = 1_000_000        # iterations of one C-style list-comprehension for
-
-
-class _TailCall:
-    __slots__ = ("args", "function", "pos", "scope")
-
-    def __init__(self, function: UserFunction | FunctionValue, args: tuple[ast.Argument, ...], pos: ast.Pos,
-                 scope: Scope) -> None:
-        self.function, self.args, self.pos, self.scope = function, args, pos, scope
+from solidgen.scad.values import UNDEF, Range, Value, range_count
 
 
 def _ops() -> Any:
@@ -50,14 +38,6 @@ def _ops() -> Any:
 def _format() -> Any:
     from solidgen.scad import format as fmt
     return fmt
-
-
-def _literal(e: object) -> bool:
-    return isinstance(e, ast.Number) or (isinstance(e, ast.UnaryOp) and _literal(e.operand))
-
-
-def _literal_range(e: ast.Range) -> bool:
-    return all(_literal(part) for part in (e.start, e.step, e.end) if part is not None)
 
 
 class Expressions:
@@ -79,8 +59,12 @@ class Expressions:
         self._tail_calls: dict[int, tuple] = {}  # id(args) of tail calls bound once (see tail_bound)
         self.compiled = Compiler(self, _EXPR)  # node -> closure (solidgen.scad.compiled)
         self._closures = self.compiled.cache
-        self._builtin_calls: dict[int, tuple] = {}  # id(call node) -> prepare_builtin()
         self._param_specs: dict[int, tuple] = {}  # id(parameter tuple) -> bind()'s view of it
+        self.function_names: set[str] = set()  # every name some scope defines a function by (see define)
+        # every plain name some scope may hold a variable of, added before any scope can bind it
+        # (assignments, parameters, named arguments, let and loop variables, -D defines): a call
+        # of another name need not look for a variable holding a function literal
+        self.variable_names: set[str] = {"PI"}
 
     # ------------------------------------------------------------------ messages
 
@@ -183,6 +167,9 @@ class Expressions:
         if spec is None:  # (params kept alive, names, (name, default) pairs), once per definition
             pairs = tuple((p if isinstance(p, tuple) else (p.name, p.default)) for p in params)
             spec = self._param_specs[id(params)] = (params, tuple(name for name, _ in pairs), pairs)
+            self.variable_names.update(spec[1])
+        if named:
+            self.variable_names.update(named)
         names = spec[1]
         root = None
         if self.libraries:
@@ -223,6 +210,7 @@ class Expressions:
         """One scope per iteration; several variables nest, the first outermost (none: no iteration)."""
         if not args:
             return
+        self.variable_names.update(arg.name for arg in args if arg.name is not None)
         first, rest = args[0], args[1:]
         if not rest and first.name is not None:
             name = first.name
@@ -244,6 +232,7 @@ class Expressions:
         set anew each iteration (as OpenSCAD 2021.01 evaluates `[for (...) ...]`)."""
         if not args:
             return
+        self.variable_names.update(arg.name for arg in args if arg.name is not None)
         first, rest = args[0], args[1:]
         inner = Scope(parent=scope)
         for value in self.iterate(self.expr(first.value, scope), pos):
@@ -295,10 +284,10 @@ class Expressions:
 
     def expr(self, e: Any, scope: Scope) -> Value:
         entry = self._closures.get(id(e))
-        return (entry[1] if entry is not None else self.compiled(e))(scope)
-
-    def _undef(self, e: ast.Undef, scope: Scope) -> Value:
-        return UNDEF
+        if entry is not None:
+            return entry[1](scope)
+        literal = _literal_value(e)  # a statement's literal argument: evaluated once, not worth a closure
+        return self.compiled(e)(scope) if literal is None else literal
 
     def _var(self, e: ast.Var, scope: Scope) -> Value:
         """A `$` variable (plain names are closures in solidgen.scad.compiled)."""
@@ -315,100 +304,11 @@ class Expressions:
             return UNDEF
         return value
 
-    def _range(self, e: ast.Range, scope: Scope) -> Value:
-        start = self.expr(e.start, scope)
-        step = 1.0 if e.step is None else self.expr(e.step, scope)
-        end = self.expr(e.end, scope)
-        if not all(isinstance(v, float) for v in (start, step, end)):
-            return UNDEF
-        if e.step is None and start > end:
-            # once per place, however often the range is evaluated (as OpenSCAD logs it)
-            self.deprecate("Using ranges of the form [begin:end] with begin value greater than the end value "
-                           "is deprecated", e.pos)
-            start, end = end, start
-        elif e.step is not None and _literal_range(e):  # OpenSCAD checks only literal ranges
-            if step < 0 and start < end:
-                self.warn("begin is smaller than the end, but step is negative", e.pos)
-            elif step > 0 and start > end:
-                self.warn("begin is greater than the end, but step is positive", e.pos)
-        return Range(start, step, end)
-
-    def _vector(self, e: ast.Vector, scope: Scope) -> Value:
-        out: list[Value] = []
-        for item in e.items:
-            self.element(item, scope, out)
-        return tuple(out)
-
-    def element(self, item: Any, scope: Scope, out: list[Value]) -> None:
-        """Append what one list element makes (comprehensions several, or none)."""
-        kind = type(item)
-        if kind not in _COMPREHENSIONS:
-            out.append(self.expr(item, scope))
-        elif kind is ast.LcFor:
-            body = item.body
-            if len(item.args) == 1 and item.args[0].name is not None:
-                # the common one-variable loop, without the generator (BOSL2 filters lists this way)
-                name, body_kind = item.args[0].name, type(body)
-                values = self.iterate(self.expr(item.args[0].value, scope), item.pos)
-                # one scope for the whole loop, its variable set anew each time: OpenSCAD 2021.01 does
-                # so, and function literals made in the loop all see the variable's last value
-                inner = Scope(parent=scope)
-                loop_vars = inner.vars
-                if body_kind not in _COMPREHENSIONS:
-                    run = self.compiled(body)
-                    for value in values:
-                        loop_vars[name] = value
-                        out.append(run(inner))
-                elif body_kind is ast.LcIf and body.otherwise is None and type(body.then) not in _COMPREHENSIONS:
-                    cond, then, is_true = self.compiled(body.cond), self.compiled(body.then), self._ops.is_true
-                    for value in values:
-                        loop_vars[name] = value
-                        if is_true(cond(inner)):
-                            out.append(then(inner))
-                else:
-                    for value in values:
-                        loop_vars[name] = value
-                        self.element(body, inner, out)
-                return
-            for inner in self.comprehension_scopes(item.args, scope, item.pos):
-                self.element(body, inner, out)
-        elif kind is ast.LcIf:
-            if self._ops.is_true(self.expr(item.cond, scope)):
-                self.element(item.then, scope, out)
-            elif item.otherwise is not None:
-                self.element(item.otherwise, scope, out)
-        elif kind is ast.LcLet:
-            self.element(item.body, self.let_scope(item.args, scope, item.pos), out)
-        elif kind is ast.LcEach:
-            inner: list[Value] = []
-            self.element(item.body, scope, inner)
-            for value in inner:
-                if isinstance(value, (tuple, str, Range)):
-                    out.extend(self.iterate(value, item.pos))
-                else:
-                    out.append(value)
-        elif kind is ast.LcForC:
-            self.c_for(item, scope, out)
-        else:
-            out.append(self.expr(item, scope))
-
-    def c_for(self, item: ast.LcForC, scope: Scope, out: list[Value]) -> None:
-        current = self.let_scope(item.init, scope)
-        for _ in range(MAX_LOOP):
-            if not self._ops.is_true(self.expr(item.cond, current)):
-                return
-            self.element(item.body, current, out)
-            # the updates run in order, each one seeing those before it (as let() does)
-            updated = Scope(parent=current)
-            for arg in item.update:
-                updated.vars[arg.name] = self.expr(arg.value, updated)
-            current.vars.update(updated.vars)  # one scope, updated in place (as OpenSCAD does)
-        raise self.error("For loop counter exceeded limit", item.pos)
-
     def let_scope(self, args: tuple[ast.Argument, ...], scope: Scope, pos: ast.Pos | None = None) -> Scope:
         """let()'s scope: assignments in order, each seeing those before; OpenSCAD's warnings
         for a repeated name (the first wins) and a value without a name."""
         inner = Scope(parent=scope)
+        self.variable_names.update(arg.name for arg in args if arg.name is not None)
         for arg in args:
             if arg.name is None:
                 value = self.expr(arg.value, inner)
@@ -420,111 +320,24 @@ class Expressions:
                 inner.vars[arg.name] = self.expr(arg.value, inner)
         return inner
 
-    def _member(self, e: ast.Member, scope: Scope) -> Value:
-        value = self.expr(e.value, scope)
-        if isinstance(value, tuple):
-            i = {"x": 0, "y": 1, "z": 2}.get(e.name, -1)
-            return value[i] if 0 <= i < len(value) else UNDEF
-        if isinstance(value, Range):
-            return {"begin": value.start, "step": value.step, "end": value.end}.get(e.name, UNDEF)
-        return UNDEF
-
-    def _function_literal(self, e: ast.FunctionLiteral, scope: Scope) -> Value:
-        return FunctionValue(tuple((p.name, p.default) for p in e.params), e.body, scope)
-
-    def _let(self, e: ast.Let, scope: Scope) -> Value:
-        return self.expr(e.body, self.let_scope(e.args, scope, e.pos))
-
-    def _assert(self, e: ast.Assert, scope: Scope) -> Value:
-        self.check_assert(e.args, scope, e.pos)
-        return UNDEF if e.body is None else self.expr(e.body, scope)
-
-    def _echo(self, e: ast.Echo, scope: Scope) -> Value:
-        self.echo(e.args, scope)
-        return UNDEF if e.body is None else self.expr(e.body, scope)
-
-    def _call(self, e: ast.Call, scope: Scope) -> Value:
-        if isinstance(e.callee, ast.Var):
-            name = e.callee.name
-            # OpenSCAD 2021.01 looks for a variable holding a function first: a parameter or
-            # let() named like a function (BOSL2's `f(x)` with `f` an argument) hides the function
-            value = scope.lookup(name)
-            user = None if isinstance(value, FunctionValue) else scope.function(name)
-            if isinstance(value, FunctionValue) and name.startswith("$"):
-                self.warn("Can't call function on dynamically scoped variable", e.pos)
-                return UNDEF
-            if user is not None or isinstance(value, FunctionValue):
-                self.calls.append((name, e.pos))
-                try:
-                    if user is not None:
-                        return self.call_user(user, e.args, scope, e.pos)
-                    return self.call_literal(value, e.args, scope, e.pos, name)
-                finally:
-                    self.calls.pop()
-            if name == "parent_module":
-                return self.parent_module(e, scope)
-            if name == "is_undef" and len(e.args) == 1 and isinstance(e.args[0].value, ast.Var):
-                # OpenSCAD looks the variable up without warning that it is unknown
-                return scope.lookup(e.args[0].value.name) in (MISSING, UNDEF)
-            prepared = self._builtin_calls.get(id(e))
-            if prepared is None:
-                prepared = self._builtin_calls[id(e)] = self.prepare_builtin(e, name)
-            builtin = prepared[1]
-            if builtin is not None:
-                args = _LazyArgs([partial(closure, scope) for closure in prepared[2]])
-                return builtin(_Call(args, warn=prepared[5], pos=e.pos, log=self.unplaced_warning,
-                                     names=prepared[3], directory=prepared[4]))
-            self.warn(f"Ignoring unknown function '{name}'", e.pos)
-            return UNDEF
-        callee = self.expr(e.callee, scope)
-        if isinstance(callee, FunctionValue):
-            return self.call_literal(callee, e.args, scope, e.pos)
-        self.warn(f"Can't call function on {type_name(callee)}", e.pos)
-        return UNDEF
-
-    def prepare_builtin(self, e: ast.Call, name: str) -> tuple:
-        """What a call of builtin `name` at `e` needs each time: (e, the builtin or None, argument
-        closures positional then named (the order builtins read them in, Call.all_args), names,
-        the folder relative file names start in, the warning callback)."""
-        ordered = [a for a in e.args if a.name is None] + [a for a in e.args if a.name is not None]
-        return (e, self.builtin_function(name), [self.compiled(a.value) for a in ordered],
-                [a.name for a in ordered], self.call_directory(e.pos), self.warner(e.pos))
-
     def builtin_function(self, name: str) -> Callable[..., Value] | None:
-        global _Call, _LazyArgs
         if self._builtins is None:
-            from solidgen.scad.functions import FUNCTIONS, Call, LazyArgs
-            self._builtins, _Call, _LazyArgs = FUNCTIONS, Call, LazyArgs
+            from solidgen.scad.functions import FUNCTIONS
+            self._builtins = FUNCTIONS
         return self._builtins.get(name)
 
     def parent_module(self, e: ast.Call, scope: Scope) -> Value:
         args, _ = self.arguments(e.args, scope)
-        n = int(args[0]) if args and isinstance(args[0], float) else 1  # parent_module() is the parent
+        n = _c_int(args[0]) if args and isinstance(args[0], float) else 1  # parent_module() is the parent
+        if n < 0:
+            self.warn(f"Negative parent module index ({n}) not allowed", e.pos)
+            return UNDEF
         # the module whose body is running is stack[-1]; the call itself is not on the stack
         stack = self.stack
-        if n < 0 or n >= len(stack):
+        if n >= len(stack):
             self.warn(f"Parent module index ({n}) greater than the number of modules on the stack", e.pos)
             return UNDEF
         return stack[len(stack) - 1 - n]
-
-    def call_literal(self, fn: FunctionValue, args: tuple[ast.Argument, ...], scope: Scope,
-                     pos: ast.Pos, name: str | None = None) -> Value:
-        """Call a function literal; `name` is the variable it was called through (None: an expression)."""
-        shown = name or "function literal"  # OpenSCAD's messages name the variable
-        self.enter("function", shown, pos)
-        call_pos, quiet = pos, False
-        try:
-            for _ in range(MAX_TAIL_CALLS):
-                frame = Scope(parent=fn.scope, caller=scope)
-                self.bind(fn.params, args, scope, frame, pos, quiet)
-                value = self.tail(fn.body, frame, fn, name)
-                if not isinstance(value, _TailCall):
-                    return value
-                args, scope, pos = value.args, value.scope, value.pos
-                quiet = self.tail_bound(args)
-            raise self.error(f"Recursion detected calling function '{shown}'", call_pos)
-        finally:
-            self.depth -= 1
 
     def tail_bound(self, args: tuple[ast.Argument, ...]) -> bool:
         """Whether a tail call with these (ast) arguments was bound before. OpenSCAD 2021.01 matches
@@ -534,56 +347,38 @@ class Expressions:
         self._tail_calls[id(args)] = args  # the value keeps the id from being reused
         return False
 
-    def call_user(self, fn: UserFunction, args: tuple[ast.Argument, ...], scope: Scope, pos: ast.Pos) -> Value:
-        definition = fn.definition
-        self.enter("function", definition.name, definition.body.pos if hasattr(definition.body, "pos") else pos)
-        quiet = False
-        try:
-            for _ in range(MAX_TAIL_CALLS):
-                frame = Scope(parent=fn.scope, caller=scope)
-                self.bind(definition.params, args, scope, frame, pos, quiet)
-                value = self.tail(definition.body, frame, fn, definition.name)
-                if not isinstance(value, _TailCall):
-                    return value
-                args, scope, pos = value.args, value.scope, value.pos
-                quiet = self.tail_bound(args)
-            raise self.error(f"Recursion detected calling function '{definition.name}'", definition.pos)
-        finally:
-            self.depth -= 1
+def _c_int(x: float) -> int:
+    """C's (int)x as OpenSCAD 2021.01 runs it on x86: truncated, INT_MIN for nan, inf and out of range."""
+    if math.isfinite(x):
+        n = math.trunc(x)
+        if -2**31 <= n < 2**31:
+            return n
+    return -2**31
 
-    def tail(self, e: Any, scope: Scope, fn: UserFunction | FunctionValue, name: str | None) -> Value | _TailCall:
-        """Evaluate a function body; a call in tail position (through ternaries, let, assert and echo)
-        comes back as a _TailCall of `fn` when it names `name`, the name `fn` was called by.
 
-        OpenSCAD 2021.01 eliminates tail calls by name, not by what the name means: a function
-        literal called as `target_func` whose body tail-calls another `target_func` (BOSL2's
-        f_2arg() factories inside ival()) loops on itself there, so it does here too.
-        """
-        while True:
-            kind = type(e)
-            if kind is ast.Ternary:
-                e = e.then if self._ops.is_true(self.expr(e.cond, scope)) else e.otherwise
-            elif kind is ast.Let:
-                scope, e = self.let_scope(e.args, scope, e.pos), e.body
-            elif kind is ast.Assert and e.body is not None:
-                self.check_assert(e.args, scope, e.pos)
-                e = e.body
-            elif kind is ast.Echo and e.body is not None:
-                self.echo(e.args, scope)
-                e = e.body
-            elif kind is ast.Call and name is not None and type(e.callee) is ast.Var and e.callee.name == name:
-                return _TailCall(fn, e.args, e.pos, scope)
-            else:
-                return self.expr(e, scope)
+def _number(e: Any) -> float | None:
+    """The value of a number literal, or of a negated one (as the compiled closures compute it)."""
+    kind = type(e)
+    if kind is ast.Number:
+        return float(e.value)
+    if kind is ast.UnaryOp and e.op == "-" and type(e.operand) is ast.Number:
+        return -float(e.operand.value)
+    return None
 
-# the handlers of the nodes solidgen.scad.compiled has no closure of its own for; constants,
-# plain variables, operators, ternaries and indexing are closures there
-_EXPR: dict[type, Callable[[Expressions, Any, Scope], Value]] = {
-    ast.Undef: Expressions._undef, ast.Var: Expressions._var, ast.Range: Expressions._range,
-    ast.Vector: Expressions._vector, ast.Call: Expressions._call, ast.Member: Expressions._member,
-    ast.FunctionLiteral: Expressions._function_literal, ast.Let: Expressions._let,
-    ast.Assert: Expressions._assert, ast.Echo: Expressions._echo,
-}
-_Call: Any = None      # solidgen.scad.functions.Call and LazyArgs, imported on first use
-_LazyArgs: Any = None  # (functions imports the values and operators this module sits beside)
-_COMPREHENSIONS = frozenset({ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC})
+
+def _literal_value(e: Any) -> Value | None:
+    """The value of a number, or of a vector of numbers, written out; None for anything else."""
+    number = _number(e)
+    if number is not None or type(e) is not ast.Vector:
+        return number
+    values = []
+    for item in e.items:
+        number = _number(item)
+        if number is None:
+            return None
+        values.append(number)
+    return tuple(values)
+
+
+# the handlers of the nodes solidgen.scad.compiled leaves to the evaluator: `$children`
+_EXPR: dict[type, Callable[[Expressions, Any, Scope], Value]] = {ast.Var: Expressions._var}

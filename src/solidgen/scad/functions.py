@@ -17,43 +17,57 @@ from solidgen.scad.functions_math import MATH_FUNCTIONS
 from solidgen.scad.functions_random import rands
 from solidgen.scad.values import UNDEF, FunctionValue, Value
 
-__all__ = ["FUNCTIONS", "Call", "LazyArgs"]
+__all__ = ["FUNCTIONS", "TYPE_TESTS", "Call", "LazyArgs"]
 
 _UNREAD = object()
 
 
 class LazyArgs(Sequence):
     """Argument values computed when a builtin first reads them, as OpenSCAD's builtins do:
-    an argument that is never read is never evaluated (and never warns)."""
+    an argument that is never read is never evaluated (and never warns).
 
-    __slots__ = ("_thunks", "_values")
+    Each argument is a closure of the scope it is evaluated in (`bound`), or a thunk."""
 
-    def __init__(self, thunks: Sequence[Callable[[], Value]]) -> None:
-        self._thunks = list(thunks)
-        self._values: list[object] = [_UNREAD] * len(self._thunks)
+    __slots__ = ("_closures", "_scope", "_values")
+
+    def __init__(self, thunks: Sequence[Callable[[], Value]] = ()) -> None:
+        self._closures = [lambda _scope, thunk=thunk: thunk() for thunk in thunks]
+        self._scope = None
+        self._values: list[object] = [_UNREAD] * len(self._closures)
+
+    @classmethod
+    def bound(cls, closures: Sequence[Callable[[object], Value]], scope: object) -> LazyArgs:
+        """The arguments `closure(scope)` for each closure (the compiled evaluator's call path)."""
+        args = cls.__new__(cls)
+        args._closures = closures
+        args._scope = scope
+        args._values = [_UNREAD] * len(closures)
+        return args
 
     def __len__(self) -> int:
-        return len(self._thunks)
+        return len(self._closures)
 
     def __getitem__(self, index):
         if isinstance(index, slice):
             return [self[i] for i in range(*index.indices(len(self)))]
         value = self._values[index]
         if value is _UNREAD:
-            value = self._values[index] = self._thunks[index]()
+            value = self._values[index] = self._closures[index](self._scope)
         return value
-
 
 
 class Call:
     """One builtin call: its argument values, a warning sink and the source position."""
 
-    __slots__ = ("_log", "_warn", "args", "directory", "kwargs", "names", "pos")
+    # document_root: the main file's folder, where OpenSCAD looks next for a file missing beside
+    # the call (None where the caller does not know it)
+    __slots__ = ("_log", "_warn", "args", "directory", "document_root", "kwargs", "names", "pos")
 
     def __init__(self, args: Sequence[Value] = (), kwargs: dict[str, Value] | None = None,
                  *, warn: Callable[[str], None] | None = None, pos: object = None,
                  log: Callable[[str], None] | None = None, names: Sequence[str | None] = (),
-                 directory: Path | None = None) -> None:
+                 directory: Path | None = None, document_root: Path | None = None) -> None:
+        self.document_root = document_root
         self.args = args if isinstance(args, LazyArgs) else list(args)
         self.kwargs = dict(kwargs or {})
         self.pos = pos
@@ -61,6 +75,16 @@ class Call:
         self.directory = directory  # where relative file names start (OpenSCAD: the main file's folder)
         self._warn = warn
         self._log = log
+
+    @classmethod
+    def prepared(cls, args: Sequence[Value], warn: Callable[[str], None] | None, pos: object,
+                 log: Callable[[str], None] | None, names: list[str | None], directory: Path | None,
+                 document_root: Path | None = None) -> Call:
+        """A call without copying its parts: `args` a LazyArgs or list, `names` not changed later."""
+        call = cls.__new__(cls)
+        call.args, call.kwargs, call.pos, call.names, call.directory = args, {}, pos, names, directory
+        call._warn, call._log, call.document_root = warn, log, document_root
+        return call
 
     def warn(self, message: str) -> None:
         """Record a warning (the text after `WARNING: `, before ` in file ...`)."""
@@ -109,17 +133,22 @@ def _is_num(v: Value) -> bool:
     return isinstance(v, float) and not isinstance(v, bool) and not math.isnan(v)
 
 
+TYPE_TESTS: dict[str, Callable[[Value], bool]] = {
+    "is_undef": lambda v: v is UNDEF,
+    "is_bool": lambda v: isinstance(v, bool),
+    "is_num": _is_num,
+    "is_string": lambda v: isinstance(v, str),
+    "is_list": lambda v: isinstance(v, tuple),
+    "is_function": lambda v: isinstance(v, FunctionValue),
+}
+"""The one-argument type tests, each as a function of the value (the compiled evaluator calls them directly)."""
+
 FUNCTIONS: dict[str, Callable[[Call], Value]] = {
     **MATH_FUNCTIONS,
     **LIST_FUNCTIONS,
     **DXF_FUNCTIONS,
     "rands": rands,
-    "is_undef": _type_test("is_undef", lambda v: v is UNDEF),
-    "is_bool": _type_test("is_bool", lambda v: isinstance(v, bool)),
-    "is_num": _type_test("is_num", _is_num),
-    "is_string": _type_test("is_string", lambda v: isinstance(v, str)),
-    "is_list": _type_test("is_list", lambda v: isinstance(v, tuple)),
-    "is_function": _type_test("is_function", lambda v: isinstance(v, FunctionValue)),
+    **{name: _type_test(name, test) for name, test in TYPE_TESTS.items()},
     "version": lambda call: (2021.0, 1.0, 0.0),
     "version_num": lambda call: 20210100.0,
 }

@@ -64,6 +64,24 @@ class MT19937:
         """std::uniform_real_distribution<double>(low, high) drawn once."""
         return self.canonical() * (high - low) + low
 
+    def uniforms(self, low: float, high: float, n: int) -> tuple[float, ...]:
+        """`uniform(low, high)` drawn n times, the same numbers computed in bulk: numpy's
+        MT19937 takes over this state for the 2n draws (the same generator), and the
+        arithmetic of `canonical` and `uniform` runs elementwise in float64."""
+        import numpy as np
+
+        generator = np.random.MT19937(0)
+        generator.state = {"bit_generator": "MT19937",
+                           "state": {"key": np.array(self._state, dtype=np.uint32), "pos": self._index}}
+        raw = generator.random_raw(2 * n)
+        state = generator.state["state"]
+        self._state, self._index = state["key"].tolist(), int(state["pos"])
+        total = raw[0::2].astype(np.float64)
+        total += raw[1::2].astype(np.float64) * 4294967296.0
+        value = total / 18446744073709551616.0
+        value[value >= 1.0] = math.nextafter(1.0, 0.0)
+        return tuple((value * (high - low) + low).tolist())
+
 
 _MODULUS = (1 << 31) - 1
 
@@ -126,6 +144,8 @@ def rands(call: Call) -> Value:
     rng = _stream
     if low == high:
         return (low,) * int(n)
+    if int(n) > 64:
+        return rng.uniforms(low, high, int(n))
     return tuple(rng.uniform(low, high) for _ in range(int(n)))
 
 

@@ -8,11 +8,20 @@ vector it is an undef element and silent, as OpenSCAD does.
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable
+from operator import mul as _times
 
-from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, range_count, type_name
+from solidgen.scad.values import (
+    UNDEF,
+    FunctionValue,
+    Range,
+    Value,
+    range_count,
+    type_name,
+)
 
-__all__ = ["binary", "unary", "equals", "is_true", "div", "power", "fmod"]
+__all__ = ["binary", "unary", "equals", "is_true", "div", "power", "fmod", "APPLY", "Undefined", "negate"]
 
 Warn = Callable[[str], None]
 
@@ -30,6 +39,9 @@ class _Undefined:
 def _clean(value: object) -> Value:
     """A nested result: a failed element becomes a plain (silent) undef."""
     return UNDEF if isinstance(value, _Undefined) else value  # type: ignore[return-value]
+
+
+_FLOATS = frozenset((float,))
 
 
 def _num(v: Value) -> bool:
@@ -113,11 +125,15 @@ def _add_sub(op: str, a: Value, b: Value) -> object:
     if _num(a) and _num(b):
         return a + b if op == "+" else a - b  # type: ignore[operator]
     if isinstance(a, tuple) and isinstance(b, tuple):
+        if _FLOATS.issuperset(map(type, a)) and _FLOATS.issuperset(map(type, b)):
+            return tuple(map(float.__add__ if op == "+" else float.__sub__, a, b))
         return tuple(_clean(_add_sub(op, x, y)) for x, y in zip(a, b))
     return _undefined(a, op, b)
 
 
 def _times_vector(vec: tuple, n: Value, vec_first: bool) -> tuple:
+    if type(n) is float and _FLOATS.issuperset(map(type, vec)):
+        return tuple([x * n for x in vec]) if vec_first else tuple([n * x for x in vec])
     return tuple(_clean(_mul(x, n) if vec_first else _mul(n, x)) for x in vec)
 
 
@@ -159,7 +175,7 @@ def _vec_mat(vec: tuple, mat: tuple) -> object:
     return tuple(out)
 
 
-def _mul(a: Value, b: Value) -> object:  # noqa: C901 - OpenSCAD's Value::operator* case by case
+def _mul(a: Value, b: Value) -> object:
     if _num(a) and _num(b):
         return a * b  # type: ignore[operator]
     if isinstance(a, tuple) and _num(b):
@@ -284,6 +300,113 @@ def _apply(op: str, a: Value, b: Value) -> object:
     if op == "||":
         return is_true(a) or is_true(b)
     raise ValueError(f"unknown binary operator {op!r}")
+
+
+# ------------------------------------------------------------------ fast paths
+# Numeric vectors and matrices are tuples of floats; the operators below check that in C
+# (`_FLOATS.issuperset(map(type, v))`) and compute with map/sum, falling back to the
+# element-by-element rules above (and their exact messages) for anything else.
+
+if sys.version_info < (3, 12):
+    def _dot(a: tuple, b: tuple) -> float:
+        """Σ a[i]*b[i] added left to right from 0.0 (sum() of floats does just that before 3.12)."""
+        return sum(map(_times, a, b))
+else:  # pragma: no cover - sum() of floats is compensated from 3.12 on; OpenSCAD's is not
+    def _dot(a: tuple, b: tuple) -> float:
+        total = 0.0
+        for x, y in zip(a, b):
+            total += x * y
+        return total
+
+
+def _floats(v: tuple) -> bool:
+    return _FLOATS.issuperset(map(type, v))
+
+
+def _matrix(m: tuple, width: int) -> bool:
+    """Whether every row of `m` is a tuple of `width` floats."""
+    for row in m:
+        if type(row) is not tuple or len(row) != width or not _FLOATS.issuperset(map(type, row)):
+            return False
+    return True
+
+
+def _add(a: Value, b: Value) -> object:
+    if type(a) is tuple and type(b) is tuple and _floats(a) and _floats(b):
+        return tuple(map(float.__add__, a, b))
+    return _add_sub("+", a, b)
+
+
+def _sub(a: Value, b: Value) -> object:
+    if type(a) is tuple and type(b) is tuple and _floats(a) and _floats(b):
+        return tuple(map(float.__sub__, a, b))
+    return _add_sub("-", a, b)
+
+
+def _mul_fast(a: Value, b: Value) -> object:
+    ta, tb = type(a), type(b)
+    if ta is tuple:
+        if tb is float:
+            if _floats(a):
+                return tuple([x * b for x in a])
+        elif tb is tuple and a and b:
+            fa, fb = a[0], b[0]
+            if type(fa) is float:
+                if type(fb) is float:  # vector . vector
+                    if len(a) == len(b) and _floats(a) and _floats(b):
+                        return _dot(a, b)
+                elif type(fb) is tuple and len(a) == len(b) and _floats(a) and _matrix(b, len(fb)):
+                    return tuple([_dot(a, column) for column in zip(*b)])  # vector * matrix
+            elif type(fa) is tuple:
+                if type(fb) is float:  # matrix * vector
+                    if len(fa) == len(b) and _floats(b) and _matrix(a, len(b)):
+                        return tuple([_dot(row, b) for row in a])
+                elif type(fb) is tuple and len(fa) == len(b) and _matrix(b, len(fb)) and _matrix(a, len(b)):
+                    columns = list(zip(*b))  # matrix * matrix
+                    return tuple([tuple([_dot(row, column) for column in columns]) for row in a])
+    elif ta is float and tb is tuple and _floats(b):
+        return tuple([a * x for x in b])
+    return _mul(a, b)
+
+
+def _div_fast(a: Value, b: Value) -> object:
+    if type(b) is float and b != 0.0:
+        if type(a) is float:
+            return a / b
+        if type(a) is tuple and _floats(a):
+            return tuple([x / b for x in a])
+    return _div(a, b)
+
+
+def _mod(a: Value, b: Value) -> object:
+    return fmod(a, b) if _num(a) and _num(b) else _undefined(a, "%", b)  # type: ignore[arg-type]
+
+
+def _pow(a: Value, b: Value) -> object:
+    return power(a, b) if _num(a) and _num(b) else _undefined(a, "^", b)  # type: ignore[arg-type]
+
+
+def _comparison(op: str) -> Callable[[Value, Value], object]:
+    return lambda a, b: _less(a, b, op)
+
+
+APPLY: dict[str, Callable[[Value, Value], object]] = {
+    "+": _add, "-": _sub, "*": _mul_fast, "/": _div_fast, "%": _mod, "^": _pow,
+    "<": _comparison("<"), "<=": _comparison("<="), ">": _comparison(">"), ">=": _comparison(">="),
+    "==": equals, "!=": lambda a, b: not equals(a, b),
+}
+"""`a op b` for each operator but && and ||: the value, or an `Undefined` carrying OpenSCAD's reason."""
+
+Undefined = _Undefined
+
+
+def negate(a: Value) -> object:
+    """`-a`: the value, or an `Undefined` with OpenSCAD's reason."""
+    if type(a) is float:
+        return -a
+    if type(a) is tuple and _floats(a):
+        return tuple([-x for x in a])
+    return _negate(a)
 
 
 def binary(op: str, a: Value, b: Value, warn: Warn, log: Warn | None = None) -> Value:

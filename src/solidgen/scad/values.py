@@ -45,7 +45,7 @@ class Range:
 def range_count(r: Range) -> int:
     """How many elements OpenSCAD 2021.01 finds in a range (UINT32_MAX for a bad one)."""
     bad = 2**32 - 1
-    if any(math.isnan(x) for x in (r.start, r.step, r.end)):
+    if math.isnan(r.start) or math.isnan(r.step) or math.isnan(r.end):
         return 0
     if r.step == 0:
         return 0 if r.start == r.end else bad
