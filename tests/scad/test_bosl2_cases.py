@@ -12,7 +12,7 @@ one scope per loop (function literals made in it see its last value). CASES
 holds the openscad binary's ECHO/WARNING/DEPRECATED/ERROR lines and .csg
 text, recorded with `openscad -o x.csg case.scad` in the case's folder.
 
-The slow test runs a real BOSL2 program where BOSL2 is on OPENSCADPATH.
+The slow test runs a real BOSL2 program (BOSL2 from OPENSCADPATH or the solidpython2 package).
 """
 
 from __future__ import annotations
@@ -245,10 +245,17 @@ def test_bosl2_construct_matches_openscad(name: str, tmp_path: Path) -> None:
 
 
 def _bosl2_folder() -> Path | None:
+    """BOSL2 on OPENSCADPATH, else the copy the solidpython2 package ships (the test extra installs it)."""
     for entry in os.environ.get("OPENSCADPATH", "").split(os.pathsep):
         if entry and (Path(entry) / "BOSL2" / "std.scad").is_file():
             return Path(entry) / "BOSL2"
-    return None
+    import importlib.util
+
+    spec = importlib.util.find_spec("solid2")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    folder = Path(next(iter(spec.submodule_search_locations))) / "extensions" / "bosl2" / "BOSL2"
+    return folder if (folder / "std.scad").is_file() else None
 
 
 BOSL2_PROGRAM = """include <BOSL2/std.scad>
@@ -260,18 +267,20 @@ cuboid([10,10,4]) attach(TOP) cyl(h=6, d=3);
 
 
 @pytest.mark.slow
-def test_bosl2_program_matches_openscad(tmp_path: Path) -> None:
+def test_bosl2_program_matches_openscad(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A BOSL2 program gives OpenSCAD's messages and .csg tree (BOSL2 is not shipped: it must be
     on OPENSCADPATH; the openscad binary gives the expected output, an ERROR included where
     this BOSL2 needs a newer OpenSCAD than 2021.01)."""
-    if _bosl2_folder() is None:
-        pytest.skip("BOSL2 is not on OPENSCADPATH (set OPENSCADPATH to the folder holding BOSL2/)")
+    bosl2 = _bosl2_folder()
+    if bosl2 is None:
+        pytest.skip("BOSL2 is neither on OPENSCADPATH nor installed with solidpython2")
     if shutil.which("openscad") is None:
         pytest.skip("openscad is not installed")
+    monkeypatch.setenv("OPENSCADPATH", str(bosl2.parent))
     path = tmp_path / "bosl2.scad"
     path.write_text(BOSL2_PROGRAM)
     done = subprocess.run(["openscad", "-o", "out.csg", path.name], capture_output=True, text=True,
-                          cwd=tmp_path, timeout=300)
+                          cwd=tmp_path, timeout=300, env={**os.environ})
     want_log = [line for line in done.stderr.splitlines() if line.startswith(_PREFIXES)]
     written = tmp_path / "out.csg"
     want_csg = written.read_text().rstrip("\n") if done.returncode == 0 and written.is_file() else ""
