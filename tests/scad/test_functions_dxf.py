@@ -48,7 +48,9 @@ def _echo(path: Path, expr: str) -> list[str]:
 
 
 def _shown(path: Path) -> str:
-    return os.path.relpath(path)
+    # relative to the main file's folder (main.scad sits beside the drawing), as openscad 2021.01
+    # names it whatever the working folder (its echotest dim-all expects "dim-all.dxf")
+    return os.path.relpath(path, path.parent)
 
 
 @pytest.mark.parametrize(("name", "value"), [("width", "30"), ("slant", "5"), ("rise", "4"),

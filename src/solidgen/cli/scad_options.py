@@ -39,8 +39,8 @@ class OpenScadFlags:
         check_parameters: openscad's default true; false silences the warnings about the
             arguments of user modules (not of functions or builtins), as in openscad 2021.01.
         check_parameter_ranges: openscad's default false; true adds range warnings for
-            builtins there (`cube(size=-1, ...)`), which solidgen's evaluator does not make,
-            so it is recorded, not applied.
+            the sizes and radii of cube, square, sphere, circle and cylinder and the factors of
+            scale (`WARNING: cube(size=-1, ...)`), as openscad 2021.01 makes them.
         quiet: `-q`: keep only the ERROR lines (no ECHO, WARNING or TRACE), on the terminal
             and in a .echo file alike.
         deps_file: `-d`: write a Makefile rule naming the files the model read.
@@ -72,7 +72,9 @@ class OpenScadFlags:
         return bool(self.scad_only()) or self.projection is not None
 
 
-_TRUTH = {"true": True, "false": False}
+# openscad 2021.01's flagConvert: true/on/1 and false/off/0, any case (its ctest passes
+# --check-parameter-ranges=on)
+_TRUTH = {"true": True, "on": True, "1": True, "false": False, "off": False, "0": False}
 _PROJECTIONS = {"o": "ortho", "ortho": "ortho", "orthogonal": "ortho", "p": "perspective",
                 "perspective": "perspective"}
 _VIEWS = frozenset({"axes", "crosshairs", "edges", "scales", "wireframe"})
@@ -86,7 +88,7 @@ def _truth(option: str, text: str | None, default: bool) -> bool:
     try:
         return _TRUTH[text.strip().lower()]
     except KeyError:
-        raise SolidgenError(f"{option} expects true or false, got {text!r}") from None
+        raise SolidgenError(f"{option} expects true or false (or on/off, 1/0), got {text!r}") from None
 
 
 def flags_from_options(*, param_file: Path | None = None, param_set: str | None = None, hardwarnings: bool = False,
@@ -426,6 +428,7 @@ def run(path: Path, flags: OpenScadFlags, *, preview: bool, values: dict[str, ob
     if parameters is not None:  # applied over the -D ones: a set's value wins, as in openscad
         tree, first = apply_parameter_set(tree, parameters)
     evaluator = Evaluator(loader, path.resolve().parent, dict(values or {}), preview, main_file=main_file)
+    evaluator.check_parameter_ranges = flags.check_parameter_ranges
     if flags.hardwarnings or not flags.check_parameters:
         evaluator.result.log = _openscad_log(evaluator, loader, tree, flags)
     evaluator.result.log.extend(first)

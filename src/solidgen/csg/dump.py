@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable
+from dataclasses import replace
 from decimal import ROUND_HALF_UP, Context, Decimal
 from typing import Any
 
@@ -97,8 +98,8 @@ def _special(node: Any, *, clamped: bool = False) -> str:
     return f"$fn = {fmt(node.fn)}, $fa = {fmt(fa)}, $fs = {fmt(fs)}"
 
 
-def _args(node: N.Node) -> str:
-    """The text between the parentheses of `node`'s dump line."""
+def _args(node: N.Node, folder: str | None = None) -> str:
+    """The text between the parentheses of `node`'s dump line (files named relative to `folder`)."""
     if isinstance(node, N.Unreadable):
         return node.arguments
     if isinstance(node, N.Cube | N.Square):
@@ -128,6 +129,13 @@ def _args(node: N.Node) -> str:
         newsize = ",".join(fmt(x) for x in node.newsize)
         auto = ",".join("1" if a else "0" for a in node.auto)
         return f"newsize = [{newsize}], auto = [{auto}], convexity = {node.convexity}"
+    if isinstance(node, N.LinearExtrude | N.RotateExtrude) and _extruded_file(node) is not None:
+        # OpenSCAD writes the deprecated file= first: `linear_extrude(file = ..., height = ...);`
+        file = _extruded_file(node)
+        scale = f"scale = {fmt(file.scale)}, " if isinstance(node, N.RotateExtrude) else ""
+        return (f"file = {fmt(_shown_path(file.file, folder))}, layer = {fmt(file.layer)}, "
+                f"origin = {fmt(file.origin)}, {scale}timestamp = {file.timestamp}, "
+                f"{_args(replace(node, children=()))}")
     if isinstance(node, N.LinearExtrude):
         text = f"height = {fmt(node.height)}, center = {fmt(node.center)}, convexity = {node.convexity}"
         if node.twist != 0:
@@ -155,17 +163,26 @@ def _args(node: N.Node) -> str:
                 f"font = {fmt(node.font or '')}, direction = {fmt(node.direction)}, language = {fmt(node.language)}, "
                 f"{script_arg}halign = {fmt(node.halign)}, valign = {fmt(node.valign)}, {_special(node)}")
     if isinstance(node, N.Surface):
-        return (f"file = {fmt(_shown_path(node.file))}, center = {fmt(node.center)}, "
+        return (f"file = {fmt(_shown_path(node.file, folder))}, center = {fmt(node.center)}, "
                 f"invert = {fmt(node.invert)}, timestamp = {node.timestamp}")
     if isinstance(node, N.Import):
         svg = f"center = {fmt(node.center)}, dpi = {fmt(node.dpi)}, " if node.file.lower().endswith(".svg") else ""
-        return (f"file = {fmt(_shown_path(node.file))}, layer = {fmt(node.layer)}, origin = {fmt(node.origin)}, "
-                f"{svg}scale = {fmt(node.scale)}, convexity = {node.convexity}, {_special(node)}, "
+        return (f"file = {fmt(_shown_path(node.file, folder))}, layer = {fmt(node.layer)}, "
+                f"origin = {fmt(node.origin)}, {svg}scale = {fmt(node.scale)}, convexity = {node.convexity}, {_special(node)}, "
                 f"timestamp = {node.timestamp}")
     if isinstance(node, N.Geometry):
-        return (f"file = {fmt(_shown_path(node.source))}, layer = \"\", origin = [0, 0], scale = 1, "
+        return (f"file = {fmt(_shown_path(node.source, folder))}, layer = \"\", origin = [0, 0], scale = 1, "
                 f"convexity = 1, $fn = 0, $fa = 12, $fs = 2, timestamp = {file_timestamp(node.source)}")
     return ""
+
+
+def _extruded_file(node: N.Node) -> N.Import | None:
+    """The import an extrusion's deprecated file= stands for, or None (an extrusion of children)."""
+    if isinstance(node, N.LinearExtrude | N.RotateExtrude) and len(node.children) == 1:
+        child = node.children[0]
+        if isinstance(child, N.Import) and child.in_extrusion:
+            return child
+    return None
 
 
 def _script_tag(node: N.Text) -> str | None:
@@ -184,10 +201,11 @@ def _script_tag(node: N.Text) -> str | None:
     return buffer.script
 
 
-def _shown_path(path: str) -> str:
-    """A file as OpenSCAD names it in a dump: relative to the working folder."""
+def _shown_path(path: str, folder: str | None = None) -> str:
+    """A file as OpenSCAD names it in a dump: relative to the main file's folder (OpenSCAD's
+    working folder while it runs), else to the working folder."""
     try:
-        return os.path.relpath(path)
+        return os.path.relpath(path, folder) if folder else os.path.relpath(path)
     except ValueError:  # another drive on Windows
         return path
 
@@ -226,7 +244,7 @@ def openscad_equivalent(node: N.Node) -> N.Node:
     return node
 
 
-def _lines(root: N.Node, out: list[str]) -> None:
+def _lines(root: N.Node, out: list[str], folder: str | None = None) -> None:
     """Append the dump of `root`, one line a node; iterative, so deep trees cannot overflow."""
     stack: list[tuple[N.Node | None, int]] = [(root, 0)]
     while stack:
@@ -241,8 +259,8 @@ def _lines(root: N.Node, out: list[str]) -> None:
             node = node.children[0]
         node = openscad_equivalent(node)
         title = node.primitive if isinstance(node, N.Unreadable) else node.name
-        head = f"{''.join(m for m in '%#' if m in marks)}{pad}{title}({_args(node)})"
-        if not node.children:
+        head = f"{''.join(m for m in '%#' if m in marks)}{pad}{title}({_args(node, folder)})"
+        if not node.children or _extruded_file(node) is not None:
             out.append(head + ";")
             continue
         out.append(head + " {")
@@ -250,10 +268,15 @@ def _lines(root: N.Node, out: list[str]) -> None:
         stack.extend((child, depth + 1) for child in reversed(node.children))
 
 
-def dump(node: N.Node | Iterable[N.Node]) -> str:
-    """OpenSCAD .csg text for one node, or for a file's top-level nodes given as a list."""
+def dump(node: N.Node | Iterable[N.Node], *, relative_to: str | os.PathLike | None = None) -> str:
+    """OpenSCAD .csg text for one node, or for a file's top-level nodes given as a list.
+
+    Files (import, surface) are named relative to `relative_to`, the main .scad file's folder
+    as OpenSCAD names them, or else to the working folder.
+    """
     roots = [node] if isinstance(node, N.Node) else list(node)
+    folder = os.fspath(relative_to) if relative_to is not None else None
     out: list[str] = []
     for root in roots:
-        _lines(root, out)
+        _lines(root, out, folder)
     return "\n".join(out) + "\n"

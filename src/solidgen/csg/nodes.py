@@ -244,6 +244,10 @@ class Import(Node):
     fa: float = 12.0
     fs: float = 2.0
     timestamp: int = 0
+    line: int = 0  # the line of the .scad import() call, named by OpenSCAD's warning of a missing file
+    # the deprecated file= of linear_extrude()/rotate_extrude(): the .csg dump writes the file into
+    # the extrusion's own line, as OpenSCAD does, instead of as a child import()
+    in_extrusion: bool = False
 
     def _children_dim(self) -> int:
         return 2 if self.file.lower().endswith(_SHAPE_FILES) else 3

@@ -10,6 +10,7 @@ here; expressions in `expressions.py`.
 from __future__ import annotations
 
 import math
+import os
 import sys
 import threading
 from collections.abc import Callable, Iterator
@@ -18,10 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from solidgen import api
-from solidgen.csg import dump as csg_dump
 from solidgen.csg import nodes as N
 from solidgen.scad import ast
 from solidgen.scad.context import MISSING, SPECIAL_DEFAULTS, Scope, UserFunction, UserModule
+from solidgen.scad.errors import ScadSyntaxError
 from solidgen.scad.expressions import Expressions
 from solidgen.scad.loader import Loader, read_source
 from solidgen.scad.messages import MessageLog
@@ -44,6 +45,7 @@ class Result:
 
     nodes: list[N.Node] = field(default_factory=list)
     log: list[str] = field(default_factory=MessageLog)
+    main_dir: Path | None = None  # the main file's folder: the .csg names files relative to it
 
     @property
     def root(self) -> N.Node:
@@ -59,7 +61,9 @@ class Result:
 
     def csg(self) -> str:
         """OpenSCAD's .csg text, with `#` and `%` in front of modified subtrees as OpenSCAD writes them."""
-        return csg_dump.dump(self.nodes) if self.nodes else ""
+        from solidgen.csg.dump import dump
+
+        return dump(self.nodes, relative_to=self.main_dir) if self.nodes else ""
 
 
 @dataclass(eq=False)
@@ -92,6 +96,9 @@ class Evaluator(Expressions):
         self._used: dict[Path, Scope] = {}
         self._including: list[Path] = []  # the include chain being spliced
         self._root_statement: ast.Statement | None = None
+        self._one_child: list[N.Node] | None = None  # the last single child children(i) handed back
+        self.check_parameter_ranges = False  # openscad's --check-parameter-ranges (set by the CLI)
+        self._libraries: dict[Path, bool] = {}  # used files read: whether each parses
 
     # ------------------------------------------------------------------ bodies
 
@@ -106,6 +113,7 @@ class Evaluator(Expressions):
         made = _Body(assignments, [], [], [], [])
         for stmt in self._flatten(statements, directory):
             if isinstance(stmt, ast.Assignment):
+                self.variable_names.add(stmt.name)  # see Expressions.variable_names
                 if stmt.name in where:
                     first = assignments[where[stmt.name]]
                     if stmt.name not in self.defines:
@@ -122,11 +130,23 @@ class Evaluator(Expressions):
                 self.body(stmt.body, directory)
             elif isinstance(stmt, ast.Use):
                 # relative to the file the `use` is written in (an included file's own folder)
-                made.uses.append((stmt, self._resolve(stmt.path, stmt.pos, self.directory_of(stmt.pos) or directory,
-                                                      "library")))
+                found = self._resolve(stmt.path, stmt.pos, self.directory_of(stmt.pos) or directory, "library")
+                if stmt.path.lower().endswith((".ttf", ".otf")):
+                    # a font for text(), not a library: OpenSCAD registers it (text() here finds
+                    # installed fonts only) and reads nothing from it
+                    if found is None:
+                        self.result.log.append(f"ERROR: Can't read font with path '{stmt.path}'")
+                    continue
+                made.uses.append((stmt, found))
             else:
                 made.instances.append(stmt)
                 self._prepare_nested(stmt, directory)
+        # openscad reads the used files after the file itself, the last one named first (the order
+        # its hash set of names gives for a few names)
+        read = dict.fromkeys(found for _, found in made.uses if found is not None)
+        for found in reversed(read):
+            read[found] = self._library(found)
+        made.uses = [(stmt, found if found is None else read[found]) for stmt, found in made.uses]
         self._bodies[id(statements)] = (statements, made)
         return made
 
@@ -156,8 +176,9 @@ class Evaluator(Expressions):
                 yield from self._flatten(stmt.body, directory)
             elif isinstance(stmt, ast.Include):
                 path = self._resolve(stmt.path, stmt.pos, directory, "include file")
-                if path is not None and (str(path) == stmt.pos[0] or path in self._including):
-                    # a file including itself: OpenSCAD recurses until it runs out of file handles
+                if path is not None and path in self._including:
+                    # OpenSCAD refuses a file already open in the include chain (the main file is not
+                    # in it: a file including itself is read once more, one level deep)
                     self.warn(f"Can't open include file '{stmt.path}'.", None)
                 elif path is not None:
                     self._including.append(path)
@@ -167,6 +188,25 @@ class Evaluator(Expressions):
                         self._including.pop()
             else:
                 yield stmt
+
+    def _library(self, path: Path) -> Path | None:
+        """A used file read as openscad 2021.01 reads it, once the using file is parsed: its path,
+        its body prepared (so that its own used files are read in turn, depth first); None, with
+        OpenSCAD's ERROR line (once per file), when it does not parse: openscad skips it and
+        carries on."""
+        known = self._libraries.get(path)
+        if known is not None:  # read before (or being read: a cycle of uses)
+            return path if known else None
+        self._libraries[path] = True
+        try:
+            tree = self.loader.load(path)
+        except ScadSyntaxError as error:
+            self._libraries[path] = False
+            self.result.log.append(f"ERROR: Parser error: syntax error in file {_shown(error.file)}, "
+                                   f"line {error.line}")
+            return None
+        self.body(tree.body, path.parent)
+        return path
 
     def _resolve(self, name: str, pos: ast.Pos, directory: Path | None, what: str) -> Path | None:
         path = self.loader.resolve(name, directory)
@@ -208,6 +248,7 @@ class Evaluator(Expressions):
                     scope.modules.setdefault(m.name, library.modules[m.name])
         for f in body.functions:
             scope.functions[f.name] = UserFunction(f, scope)
+            self.function_names.add(f.name)  # calls of other names skip the search for a user function
         for m in body.modules:
             scope.modules[m.name] = UserModule(m, scope)
 
@@ -243,7 +284,7 @@ class Evaluator(Expressions):
                     self.root_nodes, self._root_statement = nodes, stmt
                 elif stmt is not self._root_statement:
                     self.warn("More than one Root Modifier (!)", stmt.pos)
-            else:
+            elif nodes is not self._one_child:  # OpenSCAD drops a mark on children(i): the node is the child's
                 nodes = [N.Modifier(kind=stmt.op, children=(node,)) for node in nodes]
             return nodes
         return []
@@ -279,6 +320,8 @@ class Evaluator(Expressions):
                                                self.warner(call.pos), self._fmt.echo_repr,
                                                warn_args=self.local_warner(call.pos, scope),
                                                deprecate=self.deprecate, directory=self.directory_of(call.pos),
+                                               document_root=self.main_dir,
+                                               check_ranges=self.check_parameter_ranges, line=call.pos[1],
                                                note=self.result.log.append,
                                                deprecate_here=lambda message: self.deprecate(message, call.pos)))
                 log.extend(later)
@@ -320,6 +363,7 @@ class Evaluator(Expressions):
             self.deprecate("The assign() module will be removed in future releases. "
                            "Use a regular assignment instead.", call.pos)
             # unlike let(), every argument is evaluated in the caller's scope
+            self.variable_names.update(arg.name for arg in call.args if arg.name is not None)
             inner = Scope(parent=scope, vars={arg.name: self.expr(arg.value, scope)
                                               for arg in call.args if arg.name is not None})
             return [api.group(self.run_body(call.children, inner, directory))]
@@ -402,6 +446,7 @@ class Evaluator(Expressions):
         finally:
             self.stack.pop()
         if single:
+            self._one_child = nodes
             return nodes
         return [api.group(nodes)]
 
@@ -410,6 +455,7 @@ class Evaluator(Expressions):
     def run_file(self, tree: ast.File) -> Result:
         # $special defines ($t for an animation frame) are set before the file runs, as OpenSCAD sets $t
         specials = {name: value for name, value in self.defines.items() if name.startswith("$")}
+        self.variable_names.update(self.defines)
         self.root_scope: Scope = Scope(vars={**SPECIAL_DEFAULTS, "$preview": self.preview, "PI": math.pi,
                                              **specials})
         top = Scope(parent=self.root_scope)
@@ -417,6 +463,7 @@ class Evaluator(Expressions):
         self.body(tree.body, directory)
         nodes = self.run_body(tree.body, top, directory, defines=self.defines)
         self.result.nodes = self.root_nodes if self.root_nodes is not None else nodes
+        self.result.main_dir = self.main_dir
         self.check_viewport(top)
         return self.result
 
@@ -432,6 +479,14 @@ class Evaluator(Expressions):
             if not ok:
                 self.unplaced_warning(f"Unable to convert {name}={self._fmt.echo_repr(value)} to {what}")
 
+
+
+def _shown(file: str) -> str:
+    """A file name as OpenSCAD's parse errors show it: relative to the working folder."""
+    try:
+        return os.path.relpath(file)
+    except ValueError:  # another drive (Windows)
+        return file
 
 
 def _is_literal(e: Any) -> bool:

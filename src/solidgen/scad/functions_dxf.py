@@ -39,9 +39,12 @@ def _options(call: Call, name: str, allowed: tuple[str, ...]) -> dict[str, Value
 def _read(call: Call, options: dict[str, Value]) -> tuple[bytes, str, str] | None:
     """(bytes, name as written, layer) of the file, or None after OpenSCAD's warning."""
     raw = str_text(options["file"]) if "file" in options else ""
+    root = call.document_root
     path = Path(raw)
     if not path.is_absolute() and call.directory is not None:
         path = call.directory / path
+        if raw and not path.is_file() and root is not None and (root / raw).is_file():
+            path = root / raw  # OpenSCAD's lookup_file(): next, the main file's folder
     if not raw or not path.is_file():
         call.warn(f"Can't open DXF file '{raw}'!")
         return None
@@ -49,7 +52,8 @@ def _read(call: Call, options: dict[str, Value]) -> tuple[bytes, str, str] | Non
     data = path.read_bytes()
     from solidgen.io.dxf_dims import unsupported_entities
 
-    shown = os.path.relpath(path)
+    # OpenSCAD names the file relative to the main file's folder (its working folder while it runs)
+    shown = os.path.relpath(path, root or call.directory or os.curdir)
     for kind, count in unsupported_entities(data, raw, layer=layer or None).items():
         where = f'in "{shown}"' if not layer else f"in layer '{layer}' of \"{shown}\""
         call.log(f"Unsupported DXF Entity '{kind}' ({count:x}) {where}.")

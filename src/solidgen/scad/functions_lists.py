@@ -195,6 +195,8 @@ def chr_(call: Call) -> Value:
 def ord_(call: Call) -> Value:
     """`ord(c)`: the code point of a string's first character."""
     args = call.all_args()
+    if len(args) > 1:
+        call.warn(f"ord() called with {len(args)} arguments, only 1 argument expected")
     if len(args) != 1:
         return UNDEF
     v = args[0]

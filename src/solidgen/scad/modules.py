@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from solidgen import api
@@ -38,6 +38,9 @@ class BuiltinCall:
     note: Callable[[str], None] = field(default=lambda line: None)  # a plain line, as OpenSCAD's notes
     deprecate_here: Callable[[str], None] = field(default=lambda message: None)  # ... at the call
     directory: Path | None = None  # the calling file's folder: relative file names start there
+    document_root: Path | None = None  # the main file's folder: where OpenSCAD looks for a file next
+    check_ranges: bool = False  # --check-parameter-ranges: warn of sizes and radii out of range
+    line: int = 0  # the call's line (OpenSCAD names it when an imported file is missing)
 
     def bind(self, *names: str, also: tuple[str, ...] = ()) -> dict[str, Value]:
         """Positional arguments to `names` in order, then named ones ($ names left out).
@@ -68,6 +71,11 @@ def vec(value: Value, n: int) -> tuple[float, ...] | None:
     if isinstance(value, tuple) and len(value) == n and all(isinstance(v, float) for v in value):
         return value
     return None
+
+
+def _positive(x: float) -> bool:
+    """A size or radius --check-parameter-ranges lets pass: finite and above zero."""
+    return math.isfinite(x) and x > 0
 
 
 def _finite(value: Value) -> float | None:
@@ -124,13 +132,19 @@ def _size(call: BuiltinCall, value: Value, n: int, what: str) -> tuple[float, ..
 def cube(call: BuiltinCall) -> N.Node:
     p = call.bind("size", "center")
     _primitive_specials(call)
-    return api.cube(_size(call, p.get("size", UNDEF), 3, "vec3"), _flag(p.get("center")))
+    size = _size(call, p.get("size", UNDEF), 3, "vec3")
+    if call.check_ranges and not all(_positive(x) for x in size):
+        call.warn(f"cube(size={call.show(p['size'])}, ...)")
+    return api.cube(size, _flag(p.get("center")))
 
 
 def square(call: BuiltinCall) -> N.Node:
     p = call.bind("size", "center")
     _primitive_specials(call)
-    return api.square(_size(call, p.get("size", UNDEF), 2, "vec2"), _flag(p.get("center")))
+    size = _size(call, p.get("size", UNDEF), 2, "vec2")
+    if call.check_ranges and not all(_positive(x) for x in size):
+        call.warn(f"square(size={call.show(p['size'])}, ...)")
+    return api.square(size, _flag(p.get("center")))
 
 
 def _radius(call: BuiltinCall, p: dict[str, Value], r: str, d: str) -> float | None:
@@ -147,6 +161,8 @@ def sphere(call: BuiltinCall) -> N.Node:
     p = call.bind("r", also=("d",))
     specials = _primitive_specials(call)
     r = _radius(call, p, "r", "d")
+    if call.check_ranges and r is not None and not _positive(r):
+        call.warn(f"sphere(r={call.show(r)})")
     return api.sphere(1.0 if r is None else r, **specials)
 
 
@@ -154,6 +170,8 @@ def circle(call: BuiltinCall) -> N.Node:
     p = call.bind("r", also=("d",))
     specials = _primitive_specials(call)
     r = _radius(call, p, "r", "d")
+    if call.check_ranges and r is not None and not _positive(r):
+        call.warn(f"circle(r={call.show(r)})")
     return api.circle(1.0 if r is None else r, **specials)
 
 
@@ -165,11 +183,19 @@ def cylinder(call: BuiltinCall) -> N.Node:
     r1, r2 = _radius(call, p, "r1", "d1"), _radius(call, p, "r2", "d2")
     if base is not None and (r1 is not None or r2 is not None):
         call.warn("Cylinder parameters ambiguous")
+    # the range warning shows r1 (r2) where given, else r: undef when that is not given either
+    given = (base if r1 is None else r1, base if r2 is None else r2)
     base = 1.0 if base is None else base
+    r1, r2 = base if r1 is None else r1, base if r2 is None else r2
+    if call.check_ranges:
+        if h is not None and not _positive(h):
+            call.warn(f"cylinder(h={call.show(h)}, ...)")
+        if r1 < 0 or r2 < 0 or r1 == r2 == 0 or not (math.isfinite(r1) and math.isfinite(r2)):
+            shown = [call.show(UNDEF if x is None else x) for x in given]
+            call.warn(f"cylinder(r1={shown[0]}, r2={shown[1]}, ...)")
     # OpenSCAD keeps a cylinder with negative h or radii in the tree (it renders as nothing),
     # where api.cylinder would refuse it
-    return N.Cylinder(h=1.0 if h is None else h, r1=base if r1 is None else r1, r2=base if r2 is None else r2,
-                      center=_flag(p.get("center")), **specials)
+    return N.Cylinder(h=1.0 if h is None else h, r1=r1, r2=r2, center=_flag(p.get("center")), **specials)
 
 
 def _points(value: Value, n: int) -> tuple[tuple[float, ...], ...] | None:
@@ -220,6 +246,8 @@ def polygon(call: BuiltinCall) -> N.Node | None:
     p = call.bind("points", "paths", "convexity")
     _primitive_specials(call)
     points = _points(p.get("points", UNDEF), 2)
+    if points is not None and not all(len(q) == 2 and all(map(math.isfinite, q)) for q in p["points"]):
+        points = None  # OpenSCAD 2021.01 takes only finite [x, y] points; it dumps the others as given
     convexity = _convexity(p.get("convexity", UNDEF))
     if points is None:  # kept by OpenSCAD as polygon(points = undef, ...), silently
         return N.Unreadable(primitive="polygon", dimension=2, arguments=(
@@ -240,7 +268,7 @@ def _op(make: Callable[..., N.Node]) -> Callable[[BuiltinCall], N.Node]:
 def translate(call: BuiltinCall) -> N.Node:
     v = call.bind("v").get("v", UNDEF)
     found = vec(v, 3) or ((vec(v, 2) or ()) and vec(v, 2) + (0.0,))
-    if not found:
+    if not found or not all(map(math.isfinite, found)):  # OpenSCAD then leaves the children in place
         call.warn(f"Unable to convert translate({call.show(v)}) parameter to a vec3 or vec2 of numbers")
         found = (0.0, 0.0, 0.0)
     return api.translate(found, call.children)
@@ -287,6 +315,8 @@ def scale(call: BuiltinCall) -> N.Node:
         call.warn(f"Unable to convert scale({call.show(v)}) parameter to a number, a vec3 or vec2 of numbers "
                   "or a number")
         factors = (1.0, 1.0, 1.0)
+    if call.check_ranges and not all(math.isfinite(f) and f != 0 for f in factors):
+        call.warn(f"scale({call.show(v)})")
     return api.scale(factors, call.children)
 
 
@@ -355,8 +385,9 @@ def _file_child(call: BuiltinCall, p: dict[str, Value]) -> tuple[N.Node, ...]:
     call.deprecate(f"Support for reading files in {call.name} will be removed in future releases. "
                    "Use a child import() instead.")
     layer, origin, factor = p.get("layer", UNDEF), vec(p.get("origin", UNDEF), 2), num(p.get("scale", UNDEF))
-    return (api.load(file, layer=layer if isinstance(layer, str) else "", origin=origin or (0.0, 0.0),
-                     scale=1.0 if factor is None else factor, **_specials(call)),)
+    node = api.load(file, layer=layer if isinstance(layer, str) else "", origin=origin or (0.0, 0.0),
+                    scale=1.0 if factor is None else factor, **_specials(call))
+    return (replace(node, in_extrusion=True, line=call.line) if isinstance(node, N.Import) else node,)
 
 
 def linear_extrude(call: BuiltinCall) -> N.Node:
@@ -429,9 +460,12 @@ def text(call: BuiltinCall) -> N.Node:
     value = p.get("text", UNDEF)
     shown = value if isinstance(value, str) else ("" if value is UNDEF else call.show(value))
     size, spacing = num(p.get("size", UNDEF)), num(p.get("spacing", UNDEF))
+    # HarfBuzz reads a direction by its first letter ("ltl" is ltr); anything else is ltr
+    given = (word("direction", "") or "")[:1].lower()
+    direction = {"l": "ltr", "r": "rtl", "t": "ttb", "b": "btt"}.get(given, "ltr")
     return api.text(shown, 10.0 if size is None else size, word("font", ""),
                     halign=word("halign", "left") or "left", valign=word("valign", "baseline") or "baseline",
-                    spacing=1.0 if spacing is None else spacing, direction=word("direction", "ltr") or "ltr",
+                    spacing=1.0 if spacing is None else spacing, direction=direction,
                     language=word("language", "en") or "en", script=word("script", None), **_specials(call))
 
 
@@ -442,6 +476,12 @@ def _file(call: BuiltinCall, value: Value) -> str | None:
     path = Path(value)
     if not path.is_absolute() and call.directory is not None:
         path = call.directory / path
+        root = call.document_root
+        if not path.exists() and root is not None and (root / value).exists():
+            # OpenSCAD's lookup_file(): a file missing beside the caller is taken from the main file's folder
+            call.deprecate(f"Imported file ({value}) found in document root instead of relative to the "
+                           "importing module. This behavior is deprecated")
+            path = root / value
     return str(path)
 
 
@@ -467,9 +507,10 @@ def import_(call: BuiltinCall) -> N.Node | None:
         call.warn(f"Invalid dpi value giving, using default of 72.000000 dpi. Value must be positive "
                   f"and >= 0.001, file {p.get('file')}")
         dpi = None
-    return api.load(file, layer="" if layer is UNDEF else str_text(layer), origin=origin or (0.0, 0.0),
+    node = api.load(file, layer="" if layer is UNDEF else str_text(layer), origin=origin or (0.0, 0.0),
                     scale=1.0 if scale_ is None else scale_, convexity=_convexity(p.get("convexity", UNDEF)),
                     center=_flag(p.get("center")), dpi=72.0 if dpi is None else dpi, **_specials(call))
+    return replace(node, line=call.line)
 
 
 def surface(call: BuiltinCall) -> N.Node | None:
