@@ -8,6 +8,8 @@ parents, or equal to one evaluated before, is computed once.
 from __future__ import annotations
 
 import atexit
+import math
+import os
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable
@@ -236,6 +238,16 @@ def _import(node: N.Import, _: list) -> Value:
 
     if not node.file:  # import() of no file: OpenSCAD's empty result
         return Solid.empty()
+    if _unreadable_import(node):  # from a .scad file: OpenSCAD's warning, and nothing
+        suffix = os.path.splitext(node.file)[1].lower()
+        if suffix == ".dxf":
+            message = f"Can't open DXF file '{node.file}'."
+        elif suffix == ".3mf":
+            message = f"Could not read file '{node.file}', import() at line {node.line}"
+        else:
+            message = f"Can't open import file '{node.file}', import() at line {node.line}"
+        warnings.warn(message, GeometryWarning, stacklevel=2)
+        return Shape() if node.dim == 2 else Solid.empty()
     if node.dim == 2:
         options = {"fn": node.fn, "fa": node.fa, "fs": node.fs}
         if node.file.lower().endswith(".dxf"):
@@ -246,11 +258,22 @@ def _import(node: N.Import, _: list) -> Value:
     return io.load(node.file).to_solid()
 
 
+def _unreadable_import(node: N.Node) -> bool:
+    """An import() written in a .scad file (it has a line) of a mesh or DXF file that is not
+    there: OpenSCAD 2021.01 warns and goes on, where the Python API's import raises. SVG stays
+    an error (OpenSCAD prints an ERROR line for it)."""
+    return (isinstance(node, N.Import) and node.line > 0 and not node.file.lower().endswith(".svg")
+            and not os.path.isfile(node.file))
+
+
 @_rule(N.Surface)
 def _surface(node: N.Surface, _: list) -> Value:
     from solidgen.geom.surface import surface
 
     if not node.file:
+        return Solid.empty()
+    if not os.path.isfile(node.file):  # OpenSCAD 2021.01 warns (while rendering) and makes nothing
+        warnings.warn(f"The file '{node.file}' couldn't be opened.", GeometryWarning, stacklevel=2)
         return Solid.empty()
     return surface(node.file, center=node.center, invert=node.invert, convexity=node.convexity)
 
@@ -259,6 +282,8 @@ def _surface(node: N.Surface, _: list) -> Value:
 def _text(node: N.Text, _: list) -> Value:
     from solidgen.geom.text import text
 
+    if not math.isfinite(node.size):  # OpenSCAD draws nothing at an infinite size, and says nothing
+        return Shape()
     return text(node.text, size=node.size, font=node.font, halign=node.halign, valign=node.valign,
                 spacing=node.spacing, direction=node.direction, language=node.language,
                 script=node.script or "latin", fn=node.fn, fa=node.fa, fs=node.fs)

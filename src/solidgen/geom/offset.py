@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from solidgen.errors import GeometryError
 from solidgen.geom.shape import Shape
 from solidgen.geom.tessellation import cos_degrees, get_fragments_from_r
 
@@ -18,6 +19,7 @@ from solidgen.geom.tessellation import cos_degrees, get_fragments_from_r
 CLIPPER_SCALE = float(1 << 16)
 _DEF_ARC_TOLERANCE = 0.25  # Clipper's def_arc_tolerance
 _MITER_LIMIT = 1000000.0  # OffsetNode's miter_limit
+_HI_RANGE = float(0x3FFFFFFFFFFFFFFF)  # ClipperLib's hiRange: the largest integer coordinate it takes
 
 
 def _clipper_round(v: float) -> int:
@@ -126,6 +128,14 @@ def offset(shape: Shape, *, r: float | None = None, delta: float | None = None,
     if amount == 0:
         return shape
     scaled = amount * CLIPPER_SCALE
+    if abs(scaled) < 1e-20:  # Clipper's NEAR_ZERO(delta): the outlines as they are
+        return shape
+    lo, hi = shape.bounds()
+    if not (max(float(np.abs(lo).max()), float(np.abs(hi).max())) * CLIPPER_SCALE + abs(scaled) < _HI_RANGE):
+        # OpenSCAD 2021.01 aborts here (Clipper throws "Coordinate outside allowed range")
+        raise GeometryError(f"offset({'r' if r is not None else 'delta'}={amount:g}) reaches outside the range "
+                            f"of the 2D kernel (coordinates up to {_HI_RANGE / CLIPPER_SCALE:.3g}); "
+                            "use a smaller offset")
     arc_tolerance = 0.0
     if join == "round":
         n = float(fragments if fragments >= 3 else get_fragments_from_r(abs(amount)))
@@ -136,7 +146,10 @@ def offset(shape: Shape, *, r: float | None = None, delta: float | None = None,
         y = abs(scaled) * _DEF_ARC_TOLERANCE
     else:
         y = arc_tolerance
-    steps = math.pi / math.acos(1 - y / abs(scaled))
+    cosine = 1 - y / abs(scaled)
+    # C's acos of a value past -1 (a miter or square join offset by under 1/8 unit) is nan; only a
+    # round join uses the steps, and there y <= |scaled| / 4 keeps the value in range
+    steps = math.pi / math.acos(cosine) if -1.0 <= cosine <= 1.0 else math.nan
     steps = min(steps, abs(scaled) * math.pi)
     step_sin, step_cos = math.sin(2 * math.pi / steps), math.cos(2 * math.pi / steps)
     if scaled < 0:

@@ -21,8 +21,8 @@ from solidgen.geom.tessellation import circle_points, sphere_rings
 def cube(size: Sequence[float], *, center: bool = False) -> Solid:
     """Axis-aligned box with one corner at the origin (or centred)."""
     sx, sy, sz = (float(s) for s in size)
-    if min(sx, sy, sz) <= 0:
-        return Solid()
+    if not min(sx, sy, sz) > 0 or not np.isfinite([sx, sy, sz]).all():
+        return Solid()  # OpenSCAD makes nothing of an infinite size (its kernels drop the non-finite points)
     v = np.array([[x, y, z] for z in (0, sz) for y in (0, sy) for x in (0, sx)], dtype=np.float64)
     if center:
         v -= [sx / 2, sy / 2, sz / 2]
@@ -46,10 +46,17 @@ def _fan(ring: np.ndarray, *, reverse: bool) -> np.ndarray:
     return tris[:, ::-1] if reverse else tris
 
 
+_MAX_SPHERE_VERTICES = 20_000_000  # beyond this a sphere would take gigabytes (OpenSCAD runs out of memory)
+
+
 def sphere(r: float, fragments: int) -> Solid:
     """OpenSCAD's sphere: (fragments+1)//2 rings of `fragments` points, no poles."""
     if r <= 0 or not np.isfinite(r):
         return Solid()
+    if fragments * ((fragments + 1) // 2) > _MAX_SPHERE_VERTICES:
+        raise InvalidArgument(f"a sphere of {fragments} segments would have "
+                              f"{fragments * ((fragments + 1) // 2)} vertices; at most {_MAX_SPHERE_VERTICES} "
+                              "are made (use a smaller $fn, or $fa/$fs)")
     rings = sphere_rings(r, fragments)
     verts = np.concatenate([
         np.column_stack([circle_points(rr, fragments), np.full(fragments, z)])
@@ -182,8 +189,8 @@ def circle(r: float, fragments: int) -> Shape:
 
 def square(size: Sequence[float], *, center: bool = False) -> Shape:
     sx, sy = (float(s) for s in size)
-    if sx <= 0 or sy <= 0:
-        return Shape()
+    if not (sx > 0 and sy > 0) or not np.isfinite([sx, sy]).all():
+        return Shape()  # as cube(): OpenSCAD makes nothing of an infinite size
     p = np.array([[0, 0], [sx, 0], [sx, sy], [0, sy]], dtype=np.float64)
     if center:
         p -= [sx / 2, sy / 2]
@@ -240,8 +247,8 @@ def torus(R: float, r: float, major_fragments: int, minor_fragments: int) -> Sol
 def wedge(size: Sequence[float], *, center: bool = False) -> Solid:
     """A ramp: the right triangle (0,0)-(x,0)-(0,z) in XZ swept along Y by `size[1]`."""
     sx, sy, sz = (float(s) for s in size)
-    if min(sx, sy, sz) <= 0:
-        return Solid()
+    if not min(sx, sy, sz) > 0 or not np.isfinite([sx, sy, sz]).all():
+        return Solid()  # as cube(): an infinite size makes nothing
     v = np.array([[0, 0, 0], [sx, 0, 0], [0, 0, sz], [0, sy, 0], [sx, sy, 0], [0, sy, sz]], dtype=np.float64)
     if center:
         v -= [sx / 2, sy / 2, sz / 2]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING
 
 import manifold3d as m3d
@@ -10,6 +10,20 @@ import numpy as np
 
 if TYPE_CHECKING:
     from solidgen.geom.mesh import Mesh
+
+
+def _in_range(operation: Callable[[], m3d.CrossSection]) -> m3d.CrossSection:
+    """A kernel operation, its range error (coordinates past about +-1.5e10) as a GeometryError.
+
+    OpenSCAD 2021.01 aborts there (Clipper throws "Coordinate outside allowed range").
+    """
+    try:
+        return operation()
+    except RuntimeError as error:
+        from solidgen.errors import GeometryError
+
+        raise GeometryError(f"a 2D boolean has coordinates outside the 2D kernel's range ({error}); "
+                            "coordinates must be finite and below 1e10 in size") from None
 
 
 class Shape:
@@ -30,10 +44,19 @@ class Shape:
         rule = {"even_odd": m3d.FillRule.EvenOdd, "non_zero": m3d.FillRule.NonZero,
                 "positive": m3d.FillRule.Positive}[fill_rule]
         contours = [np.ascontiguousarray(p, dtype=np.float64).reshape(-1, 2) for p in polygons]
-        contours = [c for c in contours if len(c) >= 3]
+        # an outline with an infinite or nan point is dropped: OpenSCAD's Clipper conversion makes
+        # nothing of it (text(spacing=-1/0) keeps its first, finite glyph)
+        contours = [c for c in contours if len(c) >= 3 and np.isfinite(c).all()]
         if not contours:
             return cls()
-        return cls(m3d.CrossSection(contours, rule))
+        try:
+            return cls(m3d.CrossSection(contours, rule))
+        except RuntimeError as error:  # Clipper2's range check: coordinates past about +-1.5e10, or inf
+            from solidgen.errors import GeometryError
+
+            largest = max(float(np.abs(c).max()) for c in contours)
+            raise GeometryError(f"a 2D outline has a coordinate of {largest:g}, outside the 2D kernel's range "
+                                f"({error}); coordinates must be finite and below 1e10 in size") from None
 
     # -- measures -----------------------------------------------------------------
 
@@ -60,13 +83,13 @@ class Shape:
     # -- booleans -----------------------------------------------------------------
 
     def __or__(self, other: Shape) -> Shape:
-        return Shape(self.section + other.section)
+        return Shape(_in_range(lambda: self.section + other.section))
 
     def __sub__(self, other: Shape) -> Shape:
-        return Shape(self.section - other.section)
+        return Shape(_in_range(lambda: self.section - other.section))
 
     def __and__(self, other: Shape) -> Shape:
-        return Shape(self.section ^ other.section)
+        return Shape(_in_range(lambda: self.section ^ other.section))
 
     @staticmethod
     def boolean(shapes: Iterable[Shape], op: str) -> Shape:
@@ -76,7 +99,7 @@ class Shape:
             return Shape()
         kind = {"union": m3d.OpType.Add, "difference": m3d.OpType.Subtract,
                 "intersection": m3d.OpType.Intersect}[op]
-        return Shape(m3d.CrossSection.batch_boolean([s.section for s in shapes], kind))
+        return Shape(_in_range(lambda: m3d.CrossSection.batch_boolean([s.section for s in shapes], kind)))
 
     # -- transforms ---------------------------------------------------------------
 

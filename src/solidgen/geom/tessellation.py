@@ -16,13 +16,51 @@ GRID_FINE = 0.00000095367431640625
 _SQRT3_4 = math.sqrt(3.0) / 2.0  # sin(60)
 
 
+# More segments than this for one circle is refused (OpenSCAD runs out of memory or aborts).
+MAX_FRAGMENTS = 1_000_000
+
+
+def _c_div(a: float, b: float) -> float:
+    """a / b as C computes doubles: x/0 is +-inf (nan for 0/0 or nan), never ZeroDivisionError."""
+    if b != 0 or math.isnan(b):
+        return a / b
+    if a == 0 or math.isnan(a):
+        return math.nan
+    return math.copysign(math.inf, a) * math.copysign(1.0, b)
+
+
+def _fmin(a: float, b: float) -> float:
+    """C's fmin: a nan operand is ignored."""
+    return b if math.isnan(a) else a if math.isnan(b) else min(a, b)
+
+
+def _fmax(a: float, b: float) -> float:
+    """C's fmax: a nan operand is ignored."""
+    return b if math.isnan(a) else a if math.isnan(b) else max(a, b)
+
+
+def _checked_fragments(n: float, fn: float, fs: float, fa: float) -> int:
+    if n > MAX_FRAGMENTS:
+        from solidgen.errors import InvalidArgument
+
+        raise InvalidArgument(f"$fn={fn:g}, $fs={fs:g}, $fa={fa:g} ask for {n:g} segments of a circle; "
+                              f"at most {MAX_FRAGMENTS} are made (use a smaller $fn, or $fa/$fs)")
+    return int(n)
+
+
 def get_fragments_from_r(r: float, fn: float = 0, fs: float = 2, fa: float = 12) -> int:
-    """Number of segments OpenSCAD uses for a full circle of radius `r`."""
+    """Number of segments OpenSCAD uses for a full circle of radius `r`.
+
+    Computed in C's double arithmetic as calc.cc does ($fa=0 or $fs=0 divide to infinity,
+    fmin/fmax pass over nan). A count OpenSCAD cannot make either (over MAX_FRAGMENTS, or
+    infinite) raises InvalidArgument.
+    """
     if r < GRID_FINE or math.isinf(fn) or math.isnan(fn):
         return 3
     if fn > 0.0:
-        return int(fn) if fn >= 3 else 3
-    return int(math.ceil(max(min(360.0 / fa, r * 2 * math.pi / fs), 5)))
+        return _checked_fragments(fn, fn, fs, fa) if fn >= 3 else 3
+    n = _fmax(_fmin(_c_div(360.0, fa), _c_div(r * 2 * math.pi, fs)), 5)
+    return _checked_fragments(math.ceil(n) if math.isfinite(n) else n, fn, fs, fa)
 
 
 def _helix_arc_length(r_sqr: float, height: float, twist: float) -> float:
