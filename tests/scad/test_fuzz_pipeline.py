@@ -629,9 +629,8 @@ _CLI_CASES = [
     ("offset(-1e308) square(10); translate([30, 0]) square(1);", "reaches outside the range", 134),
     ("scale(1e20) square(1); square(1);", "outside the 2D kernel's range", 134),
     ("square(1);", "2D", 1),
-    pytest.param("cube(0);", "Current top level object is empty.", 1, marks=pytest.mark.xfail(
-        strict=False, reason="cli/commands.py writes an empty .stl for a tree whose geometry is empty; "
-                             "openscad says 'Current top level object is empty.' and exits 1")),
+    ("cube(0);", "Current top level object is empty.", 1),
+    ("difference() { cube(1); cube(2, center=true); }", "Current top level object is empty.", 1),
 ]
 
 

@@ -197,6 +197,9 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
         cam = Camera.from_openscad(camera, projection=flags.projection or "perspective") if camera else None
         atomic_write(output, png_bytes(preview(run.result.root, width=width, height=height, camera=cam)))
     else:
+        if suffix != ".png" and run.result.root.evaluate().is_empty():
+            print("Current top level object is empty.", file=sys.stderr)  # geometry made nothing: openscad's
+            raise SystemExit(1)                                           # words, exit 1, no file
         _write(run.result.root, output, suffix, camera=camera, width=width, height=height, edges=edges,
                axes=axes, projection=flags.projection, ascii_stl=ascii_stl, fit=(flags.viewall, flags.autocenter))
     scad_options.write_deps(run, model, output, flags)
