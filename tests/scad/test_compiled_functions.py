@@ -170,3 +170,19 @@ def test_ranges_of_a_million_elements_are_refused_as_openscad_refuses_them():
         "WARNING: len() parameter could not be converted in file r.scad, line 4",
         "ECHO: undef, 999999",
     ]
+
+
+def test_parameter_defaults_are_evaluated_in_the_defining_scope():
+    # recorded with openscad 2021.01: a default sees the definition's scope, not the other parameters
+    # nor the caller's $ variables
+    source = ("a = 10;\nfunction d(a, b = a*2) = b;\necho(d(3));\n"
+              "module m(x, y = x + 1) echo(y);\nx = 100;\nm(1);\n"
+              "function g(n, k = n) = k;\necho(g(5));\n"
+              "function h(p, q = $fn) = q;\necho(h(1), h(1, $fn = 7));\n")
+    assert evaluate_source(source, filename="d.scad").log == [
+        "ECHO: 20",
+        "ECHO: 101",
+        "WARNING: Ignoring unknown variable 'n' in file d.scad, line 7",
+        "ECHO: undef",
+        "ECHO: 0, 0",
+    ]

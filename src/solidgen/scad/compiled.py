@@ -806,7 +806,7 @@ class Compiler:
         if count < params.count:
             for name, default in (params.pairs[count:] if params.unique else params.pairs):
                 if name not in variables:
-                    variables[name] = UNDEF if default is None else default(frame)
+                    variables[name] = UNDEF if default is None else default(parent)
         return frame
 
     def bind(self, params: Params, site: Site, caller: Scope, parent: Scope, quiet: bool) -> Scope:
@@ -842,7 +842,7 @@ class Compiler:
             variables[name] = value
         for name, default in params.pairs:
             if name not in variables:
-                variables[name] = UNDEF if default is None else default(frame)
+                variables[name] = UNDEF if default is None else default(parent)
         return frame
 
     def call_user(self, fn: Any, site: Site, caller: Scope) -> Value:

@@ -185,9 +185,10 @@ class Expressions:
             if name not in names and not name.startswith("$") and not quiet:
                 self.warn(f"variable {name} not specified as parameter", pos, root)
             frame_vars[name] = value
+        home = frame.parent if frame.parent is not None else frame  # defaults see the definition's scope
         for name, default in spec[2]:
             if name not in frame_vars:
-                frame_vars[name] = UNDEF if default is None else self.expr(default, frame)
+                frame_vars[name] = UNDEF if default is None else self.expr(default, home)
 
     def enter_library(self, frame: Scope, definition: Scope, caller: Scope) -> None:
         """A call from outside into a used library sees the library's top-level `$` variables
