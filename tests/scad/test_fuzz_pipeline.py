@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, reject, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from solidgen.scad.loader import read_source
@@ -175,23 +175,9 @@ def run_pipeline(source: str, filename: str = "<string>", suffix: str = ".stl",
     return _WORKER.run((source, filename, suffix), budget_s)
 
 
-# Crashes found by these tests in the files another engineer is rewriting (expressions.py, compiled.py,
-# context.py, operators.py, functions.py): (exception type, words of its message, the file it is raised
-# in). The fuzz tests skip a run that ends in one of them; each has an xfail(strict=False) case of its own.
-# (parent_module(0/0) and parent_module(1/0) were here: int(nan) and int(inf) in expressions.py; now fixed.)
-_OPEN_CRASHES: list[tuple[str, str, str]] = []
-
-
-def _is_open_crash(error: tuple[str, str, str, str]) -> bool:
-    name, message, where, _ = error
-    return any(name == kind and words in message and where == file for kind, words, file in _OPEN_CRASHES)
-
-
 def check_property(source: str, filename: str = "<string>", suffix: str = ".stl") -> Outcome:
-    """Fail on a crash; skip a timeout and a crash already known (see _OPEN_CRASHES)."""
+    """Fail on a crash (a timeout is not one: this checks crashes, not speed)."""
     outcome = run_pipeline(source, filename, suffix)
-    if outcome.kind == "crash" and outcome.error is not None and _is_open_crash(outcome.error):
-        reject()
     assert outcome.kind != "crash", f"crash on\n{source}\n{outcome.describe()}"
     return outcome
 

@@ -128,6 +128,14 @@ class Params:
         compiler.ev.variable_names.update(self.names)
 
 
+def _memo(table: dict[int, tuple[Any, Any]], node: Any, make: Callable[[Any], Any]) -> Any:
+    """`make(node)` once per node, keyed by id; the node is kept in the table so its id stays its own."""
+    entry = table.get(id(node))
+    if entry is None:
+        entry = table[id(node)] = (node, make(node))
+    return entry[1]
+
+
 class Compiler:
     """Builds and caches (by node identity) the closure of each expression node."""
 
@@ -142,12 +150,7 @@ class Compiler:
         self.functions: dict[int, tuple[Any, Params, Closure]] = {}  # id(FunctionDef) -> its Params, body
 
     def __call__(self, e: Any) -> Closure:
-        entry = self.cache.get(id(e))
-        if entry is not None:
-            return entry[1]
-        fn = self._build(e)
-        self.cache[id(e)] = (e, fn)
-        return fn
+        return _memo(self.cache, e, self._build)
 
     def _build(self, e: Any) -> Closure:
         kind = type(e)
@@ -400,12 +403,7 @@ class Compiler:
         return vector
 
     def emitter(self, item: Any) -> Emitter:
-        entry = self.emitters.get(id(item))
-        if entry is not None:
-            return entry[1]
-        made = self._build_emitter(item)
-        self.emitters[id(item)] = (item, made)
-        return made
+        return _memo(self.emitters, item, self._build_emitter)
 
     def _build_emitter(self, item: Any) -> Emitter:
         kind, ev = type(item), self.ev
@@ -628,10 +626,7 @@ class Compiler:
     # ------------------------------------------------------------------ calls
 
     def site(self, e: ast.Call) -> Site:
-        entry = self.sites.get(id(e))
-        if entry is None:
-            entry = self.sites[id(e)] = (e, Site(self, e))
-        return entry[1]
+        return _memo(self.sites, e, lambda call: Site(self, call))
 
     def parameters(self, params: tuple) -> Params:
         found = self.params.get(id(params))
