@@ -18,11 +18,16 @@ from solidgen.render.colors import ColorLike
 from solidgen.render.picture import render
 
 
+PNG_LEVEL = 1  # zlib level of png_bytes: fast, for pictures that are looked at rather than archived
+
+
 def png_bytes(image: np.ndarray) -> bytes:
     """PNG encoding of an (H, W, 3) uint8 picture.
 
     Written here with zlib rather than through Pillow: the format is three chunks, and a picture
-    from `solidgen render --preview` should not wait for Pillow's import.
+    from `solidgen render --preview` should not wait for Pillow's import. Rows are not filtered
+    and zlib runs at level 1: on rendered pictures that is about 3x faster than level 6 for files
+    about 1.4x larger (filtering rows "up" made them 20% smaller to 15% larger, for more time).
     """
     rgb = _checked(image, "image")
     height, width = rgb.shape[:2]
@@ -33,7 +38,7 @@ def png_bytes(image: np.ndarray) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
     header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(rows, PNG_LEVEL))
             + chunk(b"IEND", b""))
 
 

@@ -2,7 +2,7 @@
 
 Both are ragged loops that numpy cannot express without materializing every
 (pixel, leaf) pair and every temporary: `convex_rows` walks each leaf's
-projected hull row by row (as a rasterizer walks a triangle) and intersects
+projected hull (a sphere's outline) row by row, as a rasterizer walks a triangle, and intersects
 only those pixels' rays, in one pass per leaf; `sweep` combines the sorted
 endpoints of each (parent, ray) group with running counts.
 """
@@ -57,6 +57,47 @@ def _span(hx: np.ndarray, hy: np.ndarray, k: int, y: float) -> tuple[float, floa
                 x = hx[i] + (y - y0) * (hx[j] - hx[i]) / (y1 - y0)
                 lo, hi = min(lo, x), max(hi, x)
     return lo, hi
+
+
+@numba.njit(cache=True)
+def _outline_span(outline: np.ndarray, vy: float) -> tuple[float, float]:
+    """x-extent of a (3, 3) outline conic (rays.sphere_outlines) at screen row offset vy (lo > hi when the
+    row misses it, infinite when the conic is no ellipse): the roots of a2 x^2 + 2 a1 x + a0."""
+    a2 = outline[0, 0]
+    if not a2 < 0:
+        return -np.inf, np.inf
+    a1 = outline[0, 1] * vy + outline[0, 2]
+    a0 = (outline[1, 1] * vy + 2 * outline[1, 2]) * vy + outline[2, 2]
+    disc = a1 * a1 - a2 * a0
+    if disc < 0:
+        return np.inf, -np.inf
+    root = math.sqrt(disc)
+    return (root - a1) / a2, (-root - a1) / a2
+
+
+@numba.njit(cache=True)
+def _columns(x0: int, x1: int, lo: float, hi: float) -> tuple[int, int]:
+    """The columns [c0, c1) of [x0, x1) whose centres lie in [lo, hi] grown by the margin."""
+    if not lo <= hi:
+        return x0, x0
+    c0, c1 = x0, x1
+    if lo > -np.inf:
+        c0 = max(x0, math.ceil(lo - 0.5 - _MARGIN))
+    if hi < np.inf:
+        c1 = min(x1, math.floor(hi - 0.5 + _MARGIN) + 1)
+    return c0, c1
+
+
+@numba.njit(cache=True)
+def _row_span(hx, hy, k, outline, use_hull, use_outline, x0, x1, row, vy):
+    """The columns [c0, c1) of one footprint row: the outline's span, the hull's, or the whole rectangle's."""
+    if use_outline:
+        lo, hi = _outline_span(outline, vy)
+        return _columns(x0, x1, lo, hi)
+    if use_hull:
+        lo, hi = _span(hx, hy, k, row + 0.5)
+        return _columns(x0, x1, lo, hi)
+    return x0, x1
 
 
 @numba.njit(cache=True)
@@ -150,45 +191,35 @@ def _frustum(ox, oy, oz, dx, dy, dz, z0, z1, r1, r2):
 
 
 @numba.njit(cache=True)
-def span_count(px, py, hull_ok, rects) -> np.ndarray:
+def span_count(px, py, hull_ok, outline, round_, rects, sy) -> np.ndarray:
     """Pixels each leaf's footprint covers (an upper bound on its hits)."""
     total = np.zeros(rects.shape[0], np.int64)
     for leaf in range(rects.shape[0]):
         x0, x1, y0, y1 = rects[leaf, 0], rects[leaf, 1], rects[leaf, 2], rects[leaf, 3]
         if x0 >= x1 or y0 >= y1:
             continue
-        if not hull_ok[leaf]:
-            total[leaf] = (x1 - x0) * (y1 - y0)
-            continue
         hx, hy, k = _hull(px[leaf], py[leaf])
         for row in range(y0, y1):
-            lo, hi = _span(hx, hy, k, row + 0.5)
-            c0 = max(x0, math.ceil(lo - 0.5 - _MARGIN))
-            c1 = min(x1, math.floor(hi - 0.5 + _MARGIN) + 1)
+            c0, c1 = _row_span(hx, hy, k, outline[leaf], hull_ok[leaf], round_[leaf], x0, x1, row, sy[row])
             if c1 > c0:
                 total[leaf] += c1 - c0
     return total
 
 
 @numba.njit(cache=True)
-def convex_rows(kind, params, planes, plane_count, a_eye, a_right, a_up, a_back, px, py, hull_ok, rects,
-                sx, sy, perspective, distance, width, out_pixel, out_leaf, out_t0, out_t1, out_f0, out_f1):
+def convex_rows(kind, params, planes, plane_count, a_eye, a_right, a_up, a_back, px, py, hull_ok, outline, round_,
+                rects, sx, sy, perspective, distance, width, out_pixel, out_leaf, out_t0, out_t1, out_f0, out_f1):
     """Intersect every convex leaf with the rays of its footprint; returns the rows written."""
     k_out = 0
     for leaf in range(rects.shape[0]):
         x0, x1, y0, y1 = rects[leaf, 0], rects[leaf, 1], rects[leaf, 2], rects[leaf, 3]
         if x0 >= x1 or y0 >= y1:
             continue
-        use_hull = hull_ok[leaf]
         hx, hy, k = _hull(px[leaf], py[leaf])
         ex, ey, ez = a_eye[leaf, 0], a_eye[leaf, 1], a_eye[leaf, 2]
         kd = kind[leaf]
         for row in range(y0, y1):
-            c0, c1 = x0, x1
-            if use_hull:
-                lo, hi = _span(hx, hy, k, row + 0.5)
-                c0 = max(x0, math.ceil(lo - 0.5 - _MARGIN))
-                c1 = min(x1, math.floor(hi - 0.5 + _MARGIN) + 1)
+            c0, c1 = _row_span(hx, hy, k, outline[leaf], hull_ok[leaf], round_[leaf], x0, x1, row, sy[row])
             vy = sy[row]
             for col in range(c0, c1):
                 vx = sx[col]
@@ -298,53 +329,6 @@ def sweep(order, keys, t0, t1, s0, s1, owner, parent, is_first, op_code, op_arit
             inside = now
         start = end
     return k_out
-
-
-@numba.njit(cache=True)
-def convex_normals(pixels, leaf, face, depth, kind, params, planes, inverse, eye, right, up, back, sx, sy,
-                   perspective, distance, width, out):
-    """World unit normals at the hits of convex leaves, facing the viewer (inverse-transpose transformed)."""
-    for i in range(pixels.shape[0]):
-        p = pixels[i]
-        vx, vy = sx[p % width], sy[p // width]
-        lf = leaf[i]
-        t = depth[i]
-        if perspective:
-            dx = vx * right[0] + vy * up[0] - back[0]
-            dy = vx * right[1] + vy * up[1] - back[1]
-            dz = vx * right[2] + vy * up[2] - back[2]
-            x, y, z = eye[0] + t * dx, eye[1] + t * dy, eye[2] + t * dz
-        else:
-            dx, dy, dz = -back[0], -back[1], -back[2]
-            x = eye[0] + distance * (vx * right[0] + vy * up[0]) + t * dx
-            y = eye[1] + distance * (vx * right[1] + vy * up[1]) + t * dy
-            z = eye[2] + distance * (vx * right[2] + vy * up[2]) + t * dz
-        m = inverse[lf]
-        lx = m[0, 0] * x + m[0, 1] * y + m[0, 2] * z + m[0, 3]
-        ly = m[1, 0] * x + m[1, 1] * y + m[1, 2] * z + m[1, 3]
-        lz = m[2, 0] * x + m[2, 1] * y + m[2, 2] * z + m[2, 3]
-        kd = kind[lf]
-        f = face[i]
-        if kd == POLY:
-            nx, ny, nz = planes[lf, f, 0], planes[lf, f, 1], planes[lf, f, 2]
-        elif kd == SPHERE:
-            nx, ny, nz = lx, ly, lz
-        else:
-            z0, z1, r1, r2 = params[lf, 0], params[lf, 1], params[lf, 2], params[lf, 3]
-            if f == SIDE:
-                k = (r2 - r1) / (z1 - z0)
-                nx, ny, nz = lx, ly, -(r1 + k * (lz - z0)) * k
-            else:
-                nx, ny, nz = 0.0, 0.0, (1.0 if f == TOP else -1.0)
-        wx = m[0, 0] * nx + m[1, 0] * ny + m[2, 0] * nz
-        wy = m[0, 1] * nx + m[1, 1] * ny + m[2, 1] * nz
-        wz = m[0, 2] * nx + m[1, 2] * ny + m[2, 2] * nz
-        length = math.sqrt(wx * wx + wy * wy + wz * wz)
-        if length > 0:
-            wx, wy, wz = wx / length, wy / length, wz / length
-        if wx * dx + wy * dy + wz * dz > 0:
-            wx, wy, wz = -wx, -wy, -wz
-        out[i, 0], out[i, 1], out[i, 2] = wx, wy, wz
 
 
 @numba.njit(cache=True)

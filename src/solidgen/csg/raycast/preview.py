@@ -140,7 +140,9 @@ def preview(obj: Any, *, width: int = 1024, height: int = 768, camera: Camera | 
         with ThreadPoolExecutor(bands) as pool:
             parts = pool.map(lambda k: _cast(scene, rays.band(cuts[k], cuts[k + 1]), bg, numba), range(bands))
             image = np.concatenate(list(parts))
-    return np.round(_downsample(image, antialias) * 255).astype(np.uint8)
+    image = _downsample(image, antialias)
+    image *= 255
+    return np.round(image, out=image).astype(np.uint8)
 
 
 BAND_PIXELS = 100_000  # fewer pixels than this per band are not worth a thread

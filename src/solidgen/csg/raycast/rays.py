@@ -107,12 +107,70 @@ class Footprints:
         rects: (L, 4) int pixel rectangles [x0, x1) x [y0, y1) (empty when x0 >= x1 or y0 >= y1).
         px, py: (L, 8) pixel coordinates of the corners.
         exact: (L,) the corners' projected hull bounds the box (false when it reaches behind the eye).
+        outline: (L, 3, 3) conics of round leaves (`sphere_outlines`), zero for the others.
+        round: (L,) the leaf's rows are narrowed to its outline rather than to its corners' hull.
     """
 
     rects: np.ndarray
     px: np.ndarray
     py: np.ndarray
     exact: np.ndarray
+    outline: np.ndarray
+    round: np.ndarray
+
+    def take(self, index: np.ndarray) -> Footprints:
+        """The footprints of the leaves `index`."""
+        return Footprints(*(np.ascontiguousarray(getattr(self, name)[index])
+                            for name in ("rects", "px", "py", "exact", "outline", "round")))
+
+    def with_spheres(self, members: np.ndarray, inverse: np.ndarray, radius: np.ndarray, rays: Rays
+                     ) -> Footprints:
+        """These footprints with the leaves `members` (spheres of `radius` in the local frames of
+        `inverse`) narrowed to their exact outlines, where their boxes lie in front of the eye."""
+        if len(members) == 0:
+            return self
+        outline, round_ = self.outline.copy(), self.round.copy()
+        outline[members] = sphere_outlines(inverse, radius, rays)
+        round_[members] = self.exact[members]
+        return Footprints(self.rects, self.px, self.py, self.exact, outline, round_)
+
+
+# A sphere's outline is drawn for its radius grown by this much, so that rounding in the conic never
+# leaves out a pixel whose ray the sphere kernel counts as a hit (and a 1-pixel margin is added too).
+OUTLINE_GROWTH = 1e-6
+
+
+def sphere_outlines(inverse: np.ndarray, radius: np.ndarray, rays: Rays) -> np.ndarray:
+    """(L, 3, 3) symmetric conics of the spheres of `radius` about the origins of the local frames
+    x -> inverse @ x (L, 4, 4): the ray through continuous pixel column x (centres at c + 0.5) and
+    screen row offset vy (`Rays.sy`) can meet sphere l only where q @ C[l] @ q >= 0, q = (x, vy, 1).
+
+    That is the ray-sphere discriminant, a quadratic form in (vx, vy, 1) because only one of the
+    ray's origin (ortho) or direction (perspective) moves with the pixel. Meant for spheres whose
+    boxes lie in front of the eye, where the set is an ellipse.
+    """
+    cam = rays.camera
+    right, up, back = cam.basis()
+    linear, offset = inverse[:, :3, :3], inverse[:, :3, 3]
+    a_right, a_up, a_back = linear @ right, linear @ up, linear @ back
+    a_eye = linear @ cam.eye + offset
+    grown = (radius * (1 + OUTLINE_GROWTH)) ** 2
+    if cam.is_perspective:  # direction (vx, vy, 1) @ [right, up, -back], origin the eye
+        lift = np.stack([a_right, a_up, -a_back], axis=1)
+        along = lift @ a_eye[:, :, None]
+        outside = (a_eye * a_eye).sum(axis=1) - grown
+        conic = along * along.transpose(0, 2, 1) - outside[:, None, None] * (lift @ lift.transpose(0, 2, 1))
+    else:  # origin (vx, vy, 1) @ [d right, d up, eye], direction -back
+        d = cam.distance
+        lift = np.stack([d * a_right, d * a_up, a_eye], axis=1)
+        along = lift @ a_back[:, :, None]
+        length = (a_back * a_back).sum(axis=1)[:, None, None]
+        conic = along * along.transpose(0, 2, 1) - length * (lift @ lift.transpose(0, 2, 1))
+        conic[:, 2, 2] += length[:, 0, 0] * grown
+    # vx = scale * x - half, x the continuous pixel column
+    half = math.tan(math.radians(cam.fov) / 2) * rays.width / (rays.image_height or rays.height)
+    to_screen = np.array([[2 * half / rays.width, 0.0, -half], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    return to_screen.T @ conic @ to_screen
 
 
 def pixel_rects(corners: np.ndarray, rays: Rays) -> Footprints:
@@ -125,7 +183,7 @@ def pixel_rects(corners: np.ndarray, rays: Rays) -> Footprints:
     n = len(corners)
     if n == 0:
         return Footprints(np.zeros((0, 4), dtype=np.int64), np.zeros((0, 8)), np.zeros((0, 8)),
-                          np.zeros(0, bool))
+                          np.zeros(0, bool), np.zeros((0, 3, 3)), np.zeros(0, bool))
     right, up, back = cam.basis()
     rel = corners - cam.eye
     depth = -(rel @ back)
@@ -154,7 +212,8 @@ def pixel_rects(corners: np.ndarray, rays: Rays) -> Footprints:
     rect = np.where(all_behind[:, None], [0, 0, 0, 0], rect)
     rect[:, 0:2] = np.clip(rect[:, 0:2], 0, w)
     rect[:, 2:4] = np.clip(rect[:, 2:4], 0, h)
-    return Footprints(rect.astype(np.int64), np.ascontiguousarray(px), np.ascontiguousarray(py), ~behind)
+    return Footprints(rect.astype(np.int64), np.ascontiguousarray(px), np.ascontiguousarray(py), ~behind,
+                      np.zeros((n, 3, 3)), np.zeros(n, bool))
 
 
 def rect_pixels(rects: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:

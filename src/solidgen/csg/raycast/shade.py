@@ -63,8 +63,10 @@ def base_colors(scene: Scene, hits: Hits, seen: np.ndarray) -> np.ndarray:
 
 
 def shade_hits(scene: Scene, hits: Hits, rays: Rays, background: np.ndarray, *, numba: bool = True) -> np.ndarray:
-    """(H, W, 3) float RGB of the scene's hits over `background`."""
-    image = np.broadcast_to(np.asarray(background, dtype=np.float64), (rays.count, 3)).copy()
+    """(H, W, 3) float32 RGB of the scene's hits over `background` (float32: the picture becomes 8-bit, and
+    half the bytes make the whole-picture passes half as long)."""
+    image = np.empty((rays.count, 3), np.float32)
+    image[:] = np.asarray(background, dtype=np.float32)
     seen = np.flatnonzero(hits.covered.reshape(-1))
     if len(seen):
         image[seen] = lit(rays, seen, hits.normal.reshape(-1, 3)[seen], base_colors(scene, hits, seen), numba=numba)

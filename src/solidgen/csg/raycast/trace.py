@@ -1,11 +1,11 @@
 """Cast every pixel's ray through a flattened Scene: leaf intervals, tree levels, first surface.
 
-Each leaf is intersected only over its footprint (its box's projected hull,
-clipped to every ancestor's rectangle: a subtracted part only matters where
-the part it is cut from is): all convex leaves in one numba pass, all tori in
-one numpy batch, each mesh through its BVH. The tree is then combined level
-by level, each level in one grouped sweep; a union at the root needs no
-combining, only the nearest surface over its children.
+Each leaf is intersected only over its footprint (its box's projected hull, a
+sphere's exact outline, clipped to every ancestor's rectangle: a subtracted
+part only matters where the part it is cut from is): all convex leaves in one
+pass, all tori in one numpy batch, each mesh through its BVH. The tree is then
+combined level by level, each level in one grouped sweep; a union at the root
+needs no combining, only the nearest surface over its children.
 """
 
 from __future__ import annotations
@@ -103,8 +103,9 @@ def uses_numba(scene: Scene, rays: Rays | None = None) -> bool:
     """Whether to cast with the numba kernels rather than their numpy twins (vector.py; the same pixels).
 
     Mesh leaves need numba (the BVH walk); otherwise only a cast large enough to repay numba's
-    start-up uses it. A difference the grid walk (front.py, numpy) can draw uses the walk, unless
-    numba is loaded already and the difference is small enough for its sweep to be faster.
+    start-up uses it. A root the walk (front.py, numpy) can draw -- a difference of convex leaves, or
+    a union of those and convex leaves -- uses the walk, unless numba is loaded already and the
+    footprints are small enough for its sweep to be faster.
     """
     if _has_mesh(scene):
         return True
@@ -117,6 +118,18 @@ def uses_numba(scene: Scene, rays: Rays | None = None) -> bool:
     if walk_front.applies(scene, feet):
         return warm and pixels < WALK_PIXELS
     return pixels > (NUMBA_WARM_PIXELS if warm else NUMBA_COLD_PIXELS)
+
+
+def footprints(scene: Scene, rays: Rays) -> Footprints:
+    """Where the scene's leaves fall on the picture: their boxes' footprints, a sphere's narrowed to its
+    exact outline."""
+    feet = pixel_rects(np.stack([leaf.corners for leaf in scene.leaves]), rays)
+    spheres = np.array([i for i, lf in enumerate(scene.leaves) if lf.kind == "sphere"], np.int64)
+    if len(spheres) == 0:
+        return feet
+    inverse = np.stack([scene.leaves[i].inverse for i in spheres])
+    radius = np.array([scene.leaves[i].params[0] for i in spheres])
+    return feet.with_spheres(spheres, inverse, radius, rays)
 
 
 def _has_mesh(scene: Scene) -> bool:
@@ -160,20 +173,21 @@ def _convex_rows(scene: Scene, rays: Rays, feet: Footprints, rects: np.ndarray, 
     frames = vector.leaf_frames([scene.leaves[i] for i in convex], rays)
     kind, params, planes, plane_count = frames.kind, frames.params, frames.planes, frames.plane_count
     own_rects = np.ascontiguousarray(rects[convex])
-    px, py, exact = feet.px[convex], feet.py[convex], feet.exact[convex]
+    own = feet.take(convex)
+    shape = (own.px, own.py, own.exact, own.outline, own.round)
     if not numba:
         pixel, which, t0, t1, f0, f1 = vector.convex_rows(
-            kind, params, planes, plane_count, *frames.frames, px, py, exact,
+            kind, params, planes, plane_count, *frames.frames, *shape,
             own_rects, rays.sx, rays.sy, rays.camera.is_perspective, rays.camera.distance, rays.width)
         hit_leaf = convex[which]
         base = hit_leaf << FACE_BITS
         return Intervals(pixel, t0, t1, base | f0, base | f1, leaf_op[hit_leaf])
     from solidgen.csg.raycast.kernels import convex_rows, span_count
 
-    capacity = int(span_count(px, py, exact, own_rects).sum())
+    capacity = int(span_count(*shape, own_rects, rays.sy).sum())
     out = (np.empty(capacity, np.int64), np.empty(capacity, np.int64), np.empty(capacity), np.empty(capacity),
            np.empty(capacity, np.int64), np.empty(capacity, np.int64))
-    count = convex_rows(kind, params, planes, plane_count, *frames.frames, px, py, exact, own_rects, rays.sx,
+    count = convex_rows(kind, params, planes, plane_count, *frames.frames, *shape, own_rects, rays.sx,
                         rays.sy, rays.camera.is_perspective, rays.camera.distance, rays.width, *out)
     pixel, which, t0, t1, f0, f1 = (a[:count] for a in out)
     hit_leaf = convex[which]
@@ -236,8 +250,7 @@ def trace_scene(scene: Scene, rays: Rays, *, numba: bool | None = None) -> Hits:
     surface = np.full(n_rays, -1, np.int64)
     back = np.zeros(n_rays, bool)
     if scene.root is not None and scene.leaves:
-        corners = np.stack([leaf.corners for leaf in scene.leaves])
-        feet = pixel_rects(corners, rays)
+        feet = footprints(scene, rays)
         op_rects = _op_rects(scene, feet.rects, w, h)
         leaf_op = np.zeros(len(scene.leaves), np.int64)
         for i, (kind, arg) in enumerate(scene.ops):
@@ -253,7 +266,7 @@ def trace_scene(scene: Scene, rays: Rays, *, numba: bool | None = None) -> Hits:
         depth, surface, back = seen
     leaf = np.where(surface >= 0, surface >> FACE_BITS, -1)
     face = np.where(surface >= 0, surface & ((1 << FACE_BITS) - 1), -1)
-    normal = _normals(scene, rays, depth, leaf, face, numba)
+    normal = _normals(scene, rays, depth, leaf, face)
     return Hits(depth.reshape(h, w), leaf.reshape(h, w), face.reshape(h, w), normal.reshape(h, w, 3),
                 back.reshape(h, w))
 
@@ -308,11 +321,11 @@ def _combine_tree(scene: Scene, rows: Intervals, n_rays: int, eps: float, numba:
     return Intervals.concatenate(finals)
 
 
-def _normals(scene: Scene, rays: Rays, depth: np.ndarray, leaf: np.ndarray, face: np.ndarray,
-             numba: bool) -> np.ndarray:
+def _normals(scene: Scene, rays: Rays, depth: np.ndarray, leaf: np.ndarray, face: np.ndarray) -> np.ndarray:
     """World normals at every pixel's hit, facing the viewer: a leaf's local gradient taken to the
     world by the inverse transpose of its matrix (so shears and non-uniform scales stay right), and a
-    cut face showing the subtracted surface's normal, flipped."""
+    cut face showing the subtracted surface's normal, flipped. Numpy whichever engine cast the rays
+    (a pass over the seen pixels only), so both engines' normals are the same to the bit."""
     normal = np.zeros((rays.count, 3))
     seen = np.flatnonzero(leaf >= 0)
     if len(seen) == 0:
@@ -332,18 +345,11 @@ def _normals(scene: Scene, rays: Rays, depth: np.ndarray, leaf: np.ndarray, face
                 params[i, :len(lf.params)] = lf.params
         inverse = np.ascontiguousarray(np.stack([lf.inverse for lf in leaves]))
         eye, right, up, back = rays.frame()
-        args = (idx, leaf[idx], face[idx], depth[idx], code, params, planes, inverse, eye, right, up, back,
-                rays.sx, rays.sy, rays.camera.is_perspective, rays.camera.distance, rays.width)
-        if numba:
-            from solidgen.csg.raycast.kernels import convex_normals
+        from solidgen.csg.raycast import vector
 
-            out = np.zeros((len(idx), 3))
-            convex_normals(*args, out)
-            normal[idx] = out
-        else:
-            from solidgen.csg.raycast import vector
-
-            normal[idx] = vector.convex_normals(*args)
+        normal[idx] = vector.convex_normals(idx, leaf[idx], face[idx], depth[idx], code, params, planes, inverse, eye,
+                                            right, up, back, rays.sx, rays.sy, rays.camera.is_perspective,
+                                            rays.camera.distance, rays.width)
     other = seen[~convex]
     if len(other) == 0:
         return normal
