@@ -86,3 +86,16 @@ def test_missing_folder_and_bad_mode(tmp_path):
         atomic_write(tmp_path / "no" / "such" / "out.stl", b"x")
     with pytest.raises(InvalidArgument, match="mode"), atomic_open(tmp_path / "out.txt", "a"):
         pass
+
+
+@pytest.mark.parametrize("durable", [True, False])
+def test_durable_write_syncs_and_a_quick_one_does_not(tmp_path, monkeypatch, durable):
+    target = tmp_path / "preview.png"
+    target.write_bytes(b"old")
+    synced = []
+    real_fsync = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: synced.append(fd) or real_fsync(fd))
+    atomic_write(target, b"new", durable=durable)
+    assert target.read_bytes() == b"new"
+    assert os.listdir(tmp_path) == ["preview.png"]
+    assert len(synced) == (2 if durable else 0)  # the file, then its folder

@@ -91,7 +91,8 @@ def write_preview(model: Path, output: Path, params: dict[str, object], *, camer
     else:
         value = _frame_model(model, params, None)
     cam = Camera.from_openscad(camera) if camera else None
-    atomic_write(output, png_bytes(preview(value, width=width, height=height, camera=cam)))
+    # not durable (no fsync): a preview is made again in a moment, and openscad does not sync its picture either
+    atomic_write(output, png_bytes(preview(value, width=width, height=height, camera=cam)), durable=False)
 
 
 def _scad_preview_root(model: Path, params: dict[str, object]):

@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from solidgen.csg import nodes as N
-from solidgen.geom.extrude import revolve_angle
 from solidgen.io.source import file_timestamp
 
 
@@ -149,6 +148,8 @@ def _args(node: N.Node, folder: str | None = None) -> str:
             text += f", {_special(node)}"
         return text
     if isinstance(node, N.RotateExtrude):
+        from solidgen.geom.extrude import revolve_angle  # here: it loads manifold3d, which a preview never needs
+
         return f"angle = {fmt(revolve_angle(node.angle))}, convexity = {node.convexity}, {_special(node)}"
     if isinstance(node, N.Offset):
         if node.r is not None:

@@ -9,11 +9,12 @@ numbers); `solidgen.csg.evaluate` turns nodes into geometry and
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field, fields
+from dataclasses import FrozenInstanceError
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
+from solidgen._fields import dataclass_field
 from solidgen.csg.api_mixin import NodeAPI
 
 if TYPE_CHECKING:
@@ -25,6 +26,7 @@ Vec = tuple[float, ...]
 
 
 _SCALARS = (float, int, bool, str, type(None))
+_set = object.__setattr__
 
 
 def _freeze(value: Any) -> Any:
@@ -42,36 +44,75 @@ def _freeze(value: Any) -> Any:
     return value
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
+class _ConstructorSignature:
+    """`inspect.signature` of a node class: its keyword-only arguments with their defaults (made when asked)."""
+
+    def __get__(self, instance: Node | None, owner: type[Node]) -> Any:
+        if instance is not None:
+            raise AttributeError("__signature__")
+        import inspect
+
+        fields = owner.__dataclass_fields__
+        return inspect.Signature([inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default,
+                                                    annotation=fields[name].type)
+                                  for name, default in owner._defaults.items()], return_annotation=None)
+
+
 class Node(NodeAPI):
-    """Base of every CSG node. `children` are the operands of an operation."""
+    """Base of every CSG node. `children` are the operands of an operation.
+
+    A subclass declares its arguments as annotated class attributes with
+    defaults, as a dataclass does; they behave as the fields of
+    `@dataclass(frozen=True, eq=False, kw_only=True)`: the same keyword-only
+    constructor, `__post_init__`, immutability, repr and `dataclasses.fields()`
+    / `replace()`.  `__init_subclass__` records them instead of `dataclass()`,
+    which compiled four generated functions per class at import.
+    """
 
     name: ClassVar[str] = "node"
     fixed_dim: ClassVar[int | None] = None
+    __match_args__: ClassVar[tuple[str, ...]] = ()
     children: tuple[Node, ...] = ()
-    key: bytes = field(init=False, repr=False, compare=False, default=b"")
-    dim: int = field(init=False, repr=False, compare=False, default=0)
+    key: bytes = b""  # computed: set by __post_init__, not an argument
+    dim: int = 0      # computed
+    _defaults: ClassVar[dict[str, Any]]  # the constructor's arguments and their defaults, children first
+    _names: ClassVar[tuple[str, ...]]    # the node's own arguments, in declaration order
+    __signature__ = _ConstructorSignature()
 
-    @classmethod
-    def _param_names(cls) -> tuple[str, ...]:
-        """The dataclass fields that are the node's own arguments (looked up once per class)."""
-        names = cls.__dict__.get("_names")
-        if names is None:
-            names = tuple(f.name for f in fields(cls) if f.name not in ("children", "key", "dim"))
-            cls._names = names
-        return names
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        _record_fields(cls)
+
+    def __init__(self, **arguments: Any) -> None:
+        defaults = self._defaults
+        if not arguments.keys() <= defaults.keys():
+            unknown = next(name for name in arguments if name not in defaults)
+            raise TypeError(f"{type(self).__name__}.__init__() got an unexpected keyword argument {unknown!r}")
+        for name, default in defaults.items():
+            _set(self, name, arguments.get(name, default))
+        self.__post_init__()
 
     def __post_init__(self) -> None:
-        for name in self._param_names():
-            object.__setattr__(self, name, _freeze(getattr(self, name)))
-        object.__setattr__(self, "children", tuple(self.children))
+        for name in self._names:
+            _set(self, name, _freeze(getattr(self, name)))
+        _set(self, "children", tuple(self.children))
         self._set_key()
         dim = self.fixed_dim if self.fixed_dim is not None else self._children_dim()
-        object.__setattr__(self, "dim", dim)
+        _set(self, "dim", dim)
+
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._defaults)
+        return f"{type(self).__qualname__}({shown})"
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r}")
 
     def params(self) -> dict[str, Any]:
         """The node's own arguments, in declaration order (children excluded)."""
-        return {name: getattr(self, name) for name in self._param_names()}
+        return {name: getattr(self, name) for name in self._names}
 
     def _key_material(self) -> bytes:
         return repr(self.params()).encode()
@@ -83,7 +124,7 @@ class Node(NodeAPI):
         h.update(self._key_material())
         for child in self.children:
             h.update(child.key)
-        object.__setattr__(self, "key", h.digest())
+        _set(self, "key", h.digest())
 
     def __hash__(self) -> int:
         return hash(self.key)
@@ -96,10 +137,33 @@ class Node(NodeAPI):
         return next((c.dim for c in self.children if c.dim), 0)
 
 
+_COMPUTED = ("key", "dim")
+
+
+def _record_fields(cls: type[Node]) -> None:
+    """Record a node class's fields, its bases' first, as `dataclass(kw_only=True)` would."""
+    fields = {}
+    for base in reversed(cls.__mro__[1:]):
+        fields.update(base.__dict__.get("__dataclass_fields__", {}))
+    for name, annotation in cls.__dict__.get("__annotations__", {}).items():
+        if annotation.startswith("ClassVar"):
+            continue
+        if name not in cls.__dict__:
+            raise TypeError(f"{cls.__name__}.{name}: a node's argument needs a default")
+        computed = name in _COMPUTED
+        fields[name] = dataclass_field(name, annotation, default=cls.__dict__[name], kw_only=True,
+                                       init=not computed, repr=not computed, compare=not computed)
+    cls.__dataclass_fields__ = fields
+    cls._defaults = {name: f.default for name, f in fields.items() if f.init}
+    cls._names = tuple(name for name in cls._defaults if name != "children")
+
+
+_record_fields(Node)
+
+
 # -- 3D primitives ----------------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Cube(Node):
     name: ClassVar[str] = "cube"
     size: Vec = (1.0, 1.0, 1.0)
@@ -107,7 +171,6 @@ class Cube(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Sphere(Node):
     name: ClassVar[str] = "sphere"
     r: float = 1.0
@@ -117,7 +180,6 @@ class Sphere(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Cylinder(Node):
     name: ClassVar[str] = "cylinder"
     h: float = 1.0
@@ -130,7 +192,6 @@ class Cylinder(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Polyhedron(Node):
     name: ClassVar[str] = "polyhedron"
     points: tuple[Vec, ...] = ()
@@ -140,7 +201,6 @@ class Polyhedron(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Prism(Node):
     """A right prism over a polygon (a regular n-gon when built from `n`)."""
 
@@ -151,7 +211,6 @@ class Prism(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Pyramid(Node):
     name: ClassVar[str] = "pyramid"
     base: tuple[Vec, ...] = ()
@@ -160,7 +219,6 @@ class Pyramid(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Torus(Node):
     name: ClassVar[str] = "torus"
     R: float = 2.0
@@ -171,7 +229,6 @@ class Torus(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Wedge(Node):
     name: ClassVar[str] = "wedge"
     size: Vec = (1.0, 1.0, 1.0)
@@ -179,7 +236,6 @@ class Wedge(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Geometry(Node):
     """A leaf holding finished geometry (an imported file, a generator's output).
 
@@ -224,7 +280,6 @@ def _geometry_digest(value: Solid | Shape | Mesh) -> bytes:
 _SHAPE_FILES = (".svg", ".dxf")
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Import(Node):
     """OpenSCAD's import(): a mesh (3D) or a drawing (.svg, .dxf: 2D) read from `file` when evaluated.
 
@@ -253,7 +308,6 @@ class Import(Node):
         return 2 if self.file.lower().endswith(_SHAPE_FILES) else 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Surface(Node):
     """OpenSCAD's surface(): the solid under a height map read from a .dat matrix or a PNG."""
 
@@ -269,7 +323,6 @@ class Surface(Node):
 # -- 2D primitives ----------------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Circle(Node):
     name: ClassVar[str] = "circle"
     r: float = 1.0
@@ -279,7 +332,6 @@ class Circle(Node):
     fixed_dim = 2
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Square(Node):
     name: ClassVar[str] = "square"
     size: Vec = (1.0, 1.0)
@@ -287,7 +339,6 @@ class Square(Node):
     fixed_dim = 2
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Unreadable(Node):
     """A polygon() or polyhedron() whose arguments make no shape (points = undef, ...).
 
@@ -299,12 +350,12 @@ class Unreadable(Node):
     primitive: str = "polygon"
     arguments: str = ""
     dimension: int = 2
+    problem: str = ""  # OpenSCAD's ERROR on rendering it, with its place ("" for none)
 
     def _children_dim(self) -> int:
         return self.dimension
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Polygon(Node):
     name: ClassVar[str] = "polygon"
     points: tuple[Vec, ...] = ()
@@ -313,7 +364,6 @@ class Polygon(Node):
     fixed_dim = 2
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Text(Node):
     """One line of text as a 2D region (OpenSCAD's text(), shaped with HarfBuzz, drawn with FreeType)."""
 
@@ -336,19 +386,16 @@ class Text(Node):
 # -- booleans and groups ----------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Group(Node):
     """OpenSCAD's group(): its children unioned; what a module call or a file makes."""
 
     name: ClassVar[str] = "group"
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Union(Node):
     name: ClassVar[str] = "union"
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Difference(Node):
     name: ClassVar[str] = "difference"
 
@@ -356,12 +403,10 @@ class Difference(Node):
         return self.children[0].dim if self.children else 0
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Intersection(Node):
     name: ClassVar[str] = "intersection"
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Render(Node):
     """OpenSCAD's render(): evaluate the children to geometry (here always so)."""
 
@@ -369,7 +414,6 @@ class Render(Node):
     convexity: int = 1
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Modifier(Node):
     """OpenSCAD's `#` (highlight) or `%` (background) mark on one subtree.
 
@@ -397,7 +441,6 @@ class Modifier(Node):
 # -- transforms and attributes ------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class MultMatrix(Node):
     """Every transform: translate, rotate, scale, mirror and multmatrix become one 4x4."""
 
@@ -406,13 +449,11 @@ class MultMatrix(Node):
                                (0.0, 0.0, 1.0, 0.0), (0.0, 0.0, 0.0, 1.0))
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Color(Node):
     name: ClassVar[str] = "color"
     rgba: Vec = (1.0, 1.0, 1.0, 1.0)
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Resize(Node):
     name: ClassVar[str] = "resize"
     newsize: Vec = (0.0, 0.0, 0.0)
@@ -423,18 +464,15 @@ class Resize(Node):
 # -- operations ---------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Hull(Node):
     name: ClassVar[str] = "hull"
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Minkowski(Node):
     name: ClassVar[str] = "minkowski"
     convexity: int = 0
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class LinearExtrude(Node):
     name: ClassVar[str] = "linear_extrude"
     height: float = 100.0
@@ -450,7 +488,6 @@ class LinearExtrude(Node):
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class RotateExtrude(Node):
     name: ClassVar[str] = "rotate_extrude"
     angle: float = 360.0
@@ -458,10 +495,11 @@ class RotateExtrude(Node):
     fn: float = 0.0
     fa: float = 12.0
     fs: float = 2.0
+    # made by a .scad file: a profile across the Y axis is OpenSCAD's ERROR and nothing (not InvalidArgument)
+    scad: bool = False
     fixed_dim = 3
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Offset(Node):
     """offset(r=) rounds corners; offset(delta=) keeps them sharp, or chamfers them."""
 
@@ -475,7 +513,6 @@ class Offset(Node):
     fixed_dim = 2
 
 
-@dataclass(frozen=True, eq=False, kw_only=True)
 class Projection(Node):
     name: ClassVar[str] = "projection"
     cut: bool = False

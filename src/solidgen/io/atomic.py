@@ -18,7 +18,7 @@ _MODES = ("w", "wt", "wb")
 
 
 @contextlib.contextmanager
-def atomic_open(path: str | os.PathLike, mode: str = "wb") -> Iterator[IO]:
+def atomic_open(path: str | os.PathLike, mode: str = "wb", *, durable: bool = True) -> Iterator[IO]:
     """Open a temp file that replaces `path` when the block ends without an exception.
 
     On any exception (KeyboardInterrupt included) the temp file is removed and an
@@ -27,6 +27,9 @@ def atomic_open(path: str | os.PathLike, mode: str = "wb") -> Iterator[IO]:
     Args:
         path: the file to create or replace.
         mode: "wb" for bytes, "w" or "wt" for UTF-8 text.
+        durable: fsync the file and its folder, so that the new content survives a crash of the
+            machine; False for a file that is cheap to make again (a preview picture): still
+            atomic, and the two fsyncs' milliseconds sooner.
 
     Raises:
         InvalidArgument: for another mode, or when the folder does not exist.
@@ -44,7 +47,8 @@ def atomic_open(path: str | os.PathLike, mode: str = "wb") -> Iterator[IO]:
         with os.fdopen(fd, mode, **text) as handle:
             yield handle
             handle.flush()
-            os.fsync(handle.fileno())
+            if durable:
+                os.fsync(handle.fileno())
         os.chmod(temp, _mode_for(target))
         os.replace(temp, target)
         done = True
@@ -52,13 +56,14 @@ def atomic_open(path: str | os.PathLike, mode: str = "wb") -> Iterator[IO]:
         if not done:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(temp)
-    _sync_folder(folder)
+    if durable:
+        _sync_folder(folder)
 
 
-def atomic_write(path: str | os.PathLike, data: bytes | str) -> None:
-    """Write `data` (str as UTF-8) to `path` atomically."""
+def atomic_write(path: str | os.PathLike, data: bytes | str, *, durable: bool = True) -> None:
+    """Write `data` (str as UTF-8) to `path` atomically (`durable` as for `atomic_open`)."""
     payload = data.encode("utf-8") if isinstance(data, str) else data
-    with atomic_open(path, "wb") as handle:
+    with atomic_open(path, "wb", durable=durable) as handle:
         handle.write(payload)
 
 

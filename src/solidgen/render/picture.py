@@ -8,7 +8,6 @@ import numpy as np
 
 from solidgen.errors import InvalidArgument
 from solidgen.geom.mesh import Mesh
-from solidgen.geom.solid import Solid
 from solidgen.render import colors
 from solidgen.render.axes import draw_axes
 from solidgen.render.camera import DEFAULT_ROTATION, TOP_ROTATION, Camera
@@ -27,6 +26,8 @@ def as_mesh(obj: Any) -> Mesh:
     The uncoloured parts of a partly coloured Solid take OpenSCAD's default
     face colour, as in OpenSCAD.
     """
+    from solidgen.geom.solid import Solid  # here, not at import: it loads manifold3d, which a preview never needs
+
     if isinstance(obj, Mesh):
         return obj
     if isinstance(obj, Solid):
