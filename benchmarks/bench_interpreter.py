@@ -33,6 +33,9 @@ also shows solidgen with the parse cache off (SOLIDGEN_NO_CACHE=1). A run over 3
 
     python benchmarks/bench_interpreter.py [--quick] [--only fib quicksort ...] [--repeat 3]
                                            [--no-openscad] [--peers PYTHON] [--timeout 600]
+
+SOLIDGEN_NO_CODEGEN=1 in the environment runs solidgen on its closures alone (no Python code
+generated per function, solidgen.scad.codegen): the "before" of that step.
 """
 
 from __future__ import annotations

@@ -20,6 +20,11 @@ What is decided once per node rather than per evaluation:
   (name, closure) pairs in `LocalScope`s.
 Semantics and messages stay those of `Expressions` (which handles the rare
 forms: `$` calls, ranges, `$children`) and `solidgen.scad.operators`.
+
+A user function called often, and a list comprehension evaluated at statement
+level, go one step further: solidgen.scad.codegen writes Python source for them
+(locals for parameters, inlined operators, direct calls), using these closures
+for whatever it does not write itself.
 """
 
 from __future__ import annotations
@@ -30,6 +35,8 @@ from typing import TYPE_CHECKING, Any
 
 from solidgen.scad import ast
 from solidgen.scad import operators as ops
+from solidgen.scad import utf8
+from solidgen.scad.codegen import Generator
 from solidgen.scad.context import MISSING, LocalScope, Scope
 from solidgen.scad.limits import MAX_DEPTH, MAX_LOOP, MAX_TAIL_CALLS
 from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, type_name
@@ -62,6 +69,11 @@ def _builtin_tables() -> tuple:
         from solidgen.scad.functions_math import _UNARY
         _TABLES = (TYPE_TESTS, Call, LazyArgs, _UNARY)
     return _TABLES
+
+
+def _builtin_order(args: tuple[ast.Argument, ...]) -> list[ast.Argument]:
+    """Positional then named: the order builtins read their arguments in (Call.all_args)."""
+    return [a for a in args if a.name is None] + [a for a in args if a.name is not None]
 
 
 def _literal(e: object) -> bool:
@@ -136,6 +148,37 @@ def _memo(table: dict[int, tuple[Any, Any]], node: Any, make: Callable[[Any], An
     return entry[1]
 
 
+def index_value(value: Value, i: Value) -> Value:
+    """`value[i]` as OpenSCAD 2021.01 reads it: undef wherever it does not index."""
+    if type(i) is not float:
+        return UNDEF
+    kind = type(value)
+    if kind is str and not value.isascii():
+        value = utf8.characters(value)  # glib's characters where the string holds invalid bytes
+        kind = tuple
+    if kind is tuple or kind is str:
+        # OpenSCAD truncates toward zero: v[-0.5] is v[0]; nan and inf fail the test
+        return value[int(i)] if value and -1.0 < i < len(value) else UNDEF
+    if kind is not Range or not math.isfinite(i):
+        return UNDEF
+    n = int(i)
+    # a range's [0], [1], [2] are its begin, step and end (BOSL2's is_range() relies on it)
+    return (value.start, value.step, value.end)[n] if 0 <= n < 3 else UNDEF
+
+
+_MEMBERS = {"x": 0, "y": 1, "z": 2}
+
+
+def member_value(value: Value, name: str) -> Value:
+    """`value.name`: .x .y .z of a vector, .begin .step .end of a range, else undef."""
+    if type(value) is tuple:
+        i = _MEMBERS.get(name, -1)
+        return value[i] if 0 <= i < len(value) else UNDEF
+    if type(value) is Range:
+        return {"begin": value.start, "step": value.step, "end": value.end}.get(name, UNDEF)
+    return UNDEF
+
+
 class Compiler:
     """Builds and caches (by node identity) the closure of each expression node."""
 
@@ -148,6 +191,7 @@ class Compiler:
         self.sites: dict[int, tuple[object, Site]] = {}
         self.params: dict[int, Params] = {}  # id(parameter tuple) -> Params
         self.functions: dict[int, tuple[Any, Params, Closure]] = {}  # id(FunctionDef) -> its Params, body
+        self.generator = Generator(self)  # Python code for the functions called often
 
     def __call__(self, e: Any) -> Closure:
         return _memo(self.cache, e, self._build)
@@ -308,39 +352,26 @@ class Compiler:
 
     def _index(self, e: ast.Index) -> Closure:
         value_of, index_of = self(e.value), self(e.index)
-        isfinite = math.isfinite
-
-        def index(scope: Scope) -> Value:
-            value, i = value_of(scope), index_of(scope)
-            if type(i) is not float:
-                return UNDEF
-            kind = type(value)
-            if kind is tuple or kind is str:
-                # OpenSCAD truncates toward zero: v[-0.5] is v[0]; nan and inf fail the test
-                return value[int(i)] if value and -1.0 < i < len(value) else UNDEF
-            if not isfinite(i):
-                return UNDEF
-            n = int(i)
-            if kind is Range:
-                # a range's [0], [1], [2] are its begin, step and end (BOSL2's is_range() relies on it)
-                return (value.start, value.step, value.end)[n] if 0 <= n < 3 else UNDEF
-            return UNDEF
-        return index
+        return lambda scope: index_value(value_of(scope), index_of(scope))
 
     def _range(self, e: ast.Range) -> Closure:
         """`[start:end]` or `[start:step:end]`, with OpenSCAD's complaints about its direction."""
-        ev, pos = self.ev, e.pos
         start_of, end_of = self(e.start), self(e.end)
         step_of = None if e.step is None else self(e.step)
-        literal = step_of is not None and _literal_range(e)  # OpenSCAD checks only literal ranges
+        make = self.range_maker(e)
+        if step_of is None:
+            return lambda scope: make(start_of(scope), 1.0, end_of(scope))
+        return lambda scope: make(start_of(scope), step_of(scope), end_of(scope))
 
-        def make_range(scope: Scope) -> Value:
-            start = start_of(scope)
-            step = 1.0 if step_of is None else step_of(scope)
-            end = end_of(scope)
+    def range_maker(self, e: ast.Range) -> Callable[[Value, Value, Value], Value]:
+        """The range `e` makes of its start, step (1 where `e` has none) and end values."""
+        ev, pos, stepless = self.ev, e.pos, e.step is None
+        literal = not stepless and _literal_range(e)  # OpenSCAD checks only literal ranges
+
+        def make_range(start: Value, step: Value, end: Value) -> Value:
             if not (isinstance(start, float) and isinstance(step, float) and isinstance(end, float)):
                 return UNDEF
-            if step_of is None and start > end:
+            if stepless and start > end:
                 # once per place, however often the range is evaluated (as OpenSCAD logs it)
                 ev.deprecate("Using ranges of the form [begin:end] with begin value greater than the end value "
                              "is deprecated", pos)
@@ -354,18 +385,8 @@ class Compiler:
         return make_range
 
     def _member(self, e: ast.Member) -> Closure:
-        value_of = self(e.value)
-        i = {"x": 0, "y": 1, "z": 2}.get(e.name, -1)
-        name = e.name
-
-        def member(scope: Scope) -> Value:
-            value = value_of(scope)
-            if type(value) is tuple:
-                return value[i] if 0 <= i < len(value) else UNDEF
-            if type(value) is Range:
-                return {"begin": value.start, "step": value.step, "end": value.end}.get(name, UNDEF)
-            return UNDEF
-        return member
+        value_of, name = self(e.value), e.name
+        return lambda scope: member_value(value_of(scope), name)
 
     # ------------------------------------------------------------------ vectors and comprehensions
 
@@ -385,6 +406,9 @@ class Compiler:
                 a, b, c = closures
                 return lambda scope: (a(scope), b(scope), c(scope))
             return lambda scope: tuple([c(scope) for c in closures])
+        return self._statement_level(e, self._comprehension(items))
+
+    def _comprehension(self, items: tuple) -> Closure:
         emitters = [self.emitter(item) for item in items]
         if len(emitters) == 1:
             emit = emitters[0]
@@ -401,6 +425,19 @@ class Compiler:
                 emit(scope, out)
             return tuple(out)
         return vector
+
+    def _statement_level(self, e: ast.Vector, closure: Closure) -> Closure:
+        """A list comprehension evaluated in a file's or module's scope (an assignment, an argument)
+        runs as generated code: it is evaluated there once, its loop perhaps long. Inside a function
+        body (a LocalScope) it stays a closure, generated with the function when that is called often."""
+        generator = self.generator
+
+        def comprehension(scope: Scope) -> Value:
+            if type(scope) is not Scope:
+                return closure(scope)
+            generated = generator.expression(e)
+            return closure(scope) if generated is None else generated(scope)
+        return comprehension
 
     def emitter(self, item: Any) -> Emitter:
         return _memo(self.emitters, item, self._build_emitter)
@@ -705,16 +742,13 @@ class Compiler:
                 ev.warn(f"Ignoring unknown function '{name}'", pos)
                 return UNDEF
             return unknown
-        TYPE_TESTS, Call, LazyArgs, _UNARY = _builtin_tables()
-        # positional then named: the order builtins read them in (Call.all_args)
-        ordered = [a for a in e.args if a.name is None] + [a for a in e.args if a.name is not None]
-        closures = [self(a.value) for a in ordered]
-        names = [a.name for a in ordered]
-        directory, warn, log = ev.call_directory(pos), ev.warner(pos), ev.unplaced_warning
-        prepared, bound, root = Call.prepared, LazyArgs.bound, ev.main_dir
+        TYPE_TESTS, _, LazyArgs, _UNARY = _builtin_tables()
+        invoke = self.builtin_invoker(e, builtin)
+        closures = [self(a.value) for a in _builtin_order(e.args)]
+        bound = LazyArgs.bound
 
         def general(scope: Scope) -> Value:
-            return builtin(prepared(bound(closures, scope), warn, pos, log, names, directory, root))
+            return invoke(bound(closures, scope))
 
         if len(closures) != 1:
             return general
@@ -723,23 +757,29 @@ class Compiler:
         test = TYPE_TESTS.get(name)
         if test is not None:
             return lambda scope: test(argument(scope))
-
-        def with_value(value: Value) -> Value:
-            return builtin(prepared([value], warn, pos, log, names, directory, root))
-
         unary = _UNARY.get(name)
         if unary is not None:
             def math_call(scope: Scope) -> Value:
                 value = argument(scope)
-                return float(unary(value)) if type(value) is float else with_value(value)
+                return float(unary(value)) if type(value) is float else invoke([value])
             return math_call
         if name == "len":
             def length(scope: Scope) -> Value:
                 value = argument(scope)
                 kind = type(value)
-                return float(len(value)) if kind is tuple or kind is str else with_value(value)
+                return float(len(value)) if kind is tuple or (kind is str and value.isascii()) else invoke([value])
             return length
         return general
+
+    def builtin_invoker(self, e: ast.Call, builtin: Callable[..., Value]) -> Callable[[Any], Value]:
+        """Builtin `builtin` called at `e` with the argument values given (a list or LazyArgs),
+        in `_builtin_order`, its warnings placed at the call."""
+        ev, pos = self.ev, e.pos
+        Call = _builtin_tables()[1]
+        names = [a.name for a in _builtin_order(e.args)]
+        directory, warn, log = ev.call_directory(pos), ev.warner(pos), ev.unplaced_warning
+        prepared, root = Call.prepared, ev.main_dir
+        return lambda args: builtin(prepared(args, warn, pos, log, names, directory, root))
 
     def tail(self, e: Any, name: str | None) -> Closure:
         """A function body's closure: a call in tail position (through ternaries, let, assert and echo)
@@ -856,15 +896,19 @@ class Compiler:
                         definition, self.parameters(definition.params), self.tail(definition.body, definition.name))
                 _, params, body = ready
                 parent, bind, quiet = fn.scope, self.bind, False
-                library = fn.library
-                if library is MISSING:  # fixed for the function: a library's scope is one before its functions
-                    found = ev.file_scope(parent) if ev.libraries else None
-                    library = fn.library = found if found is not None and id(found) in ev.libraries else None
+                library = self.library_of(fn)
+                generated = fn.generated
+                if generated is MISSING:
+                    generated = self.generator.instance(fn)
                 names, count = params.names, params.count
-                for _ in range(MAX_TAIL_CALLS):
+                for iteration in range(MAX_TAIL_CALLS):
                     if site.simple and (library is None or ev.file_scope(caller) is library):
                         values = site.values(caller)
                         if len(values) == count:  # every parameter given by position: nothing to warn of
+                            if generated is not None:  # its frame is its Python locals, its caller `caller`
+                                if iteration:  # a tail call the closures bound: the loop goes on there
+                                    return generated(caller, ev.depth, *values, _n=iteration)
+                                return generated(caller, ev.depth, *values)
                             frame = LocalScope(parent, dict(zip(names, values)), caller)
                         else:
                             frame = self.bind_values(params, values, site, caller, parent, quiet)
@@ -875,11 +919,23 @@ class Compiler:
                         return value
                     site, caller = value.site, value.scope
                     quiet = ev.tail_bound(site.args)
+                    if generated is None and fn.generated is MISSING:  # each iteration counts as a call
+                        generated = self.generator.instance(fn)
                 raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.pos)
             finally:
                 ev.depth -= 1
         finally:
             ev.calls.pop()
+
+    def library_of(self, fn: Any) -> Scope | None:
+        """The used library's file scope user function `fn` lies in (None: none), found once:
+        a library's scope is made before its functions."""
+        library = fn.library
+        if library is MISSING:
+            ev = self.ev
+            found = ev.file_scope(fn.scope) if ev.libraries else None
+            library = fn.library = found if found is not None and id(found) in ev.libraries else None
+        return library
 
     def call_literal(self, fn: FunctionValue, site: Site, caller: Scope, name: str | None) -> Value:
         """Call a function literal; `name` is the variable it was called through (None: an expression)."""

@@ -34,6 +34,8 @@ class UserFunction:
     scope: Scope
     # the used library's file scope `scope` lies in (None: none), found on the first call
     library: Any = MISSING
+    # its generated Python function (solidgen.scad.codegen; None: not generated), made once it is called often
+    generated: Any = MISSING
 
 
 class Scope:

@@ -1,0 +1,645 @@
+"""Python source generated per OpenSCAD user function, compiled once with `compile()`.
+
+The closures of solidgen.scad.compiled still pay a Python call per ast node and
+a dict lookup through a chain of scopes per variable. For a function called
+often (GENERATE_AFTER calls of its definition), this module writes one Python
+function instead, in which
+
+- parameters, let() bindings and comprehension loop variables are Python locals;
+  a variable of the defining scopes is read from the definition's scope dict
+  (the closures' lookup, and its warning, where it is not there);
+- operators are inlined behind a type guard, with the operators module's general
+  path as fallback (the same values and warnings); the right operand is evaluated
+  first, as OpenSCAD 2021.01 does;
+- a call by name is resolved as the closures resolve it (a variable holding a
+  function hides the function, then the user function, then the builtin), once
+  per call site and definition scope, and a user function whose code is generated,
+  called with exactly its parameter count, is called directly; the recursion depth
+  travels as an argument; the call stack `ev.calls` for TRACE lines is kept as the
+  closures keep it;
+- a call in tail position of the function's own name loops (OpenSCAD's tail call
+  elimination by name).
+
+A list comprehension evaluated at statement level (a file's or module's scope: an
+assignment, an argument) is generated the same way on its first evaluation, as a
+function of that scope: it runs once there, over perhaps 10^6 elements.
+
+Anything else (`$` variables, echo/assert arguments, C-style for, named user-call
+arguments, ...) runs the existing closure of the node in a LocalScope made of the
+locals visible there, whose caller is the scope the function was called from: the
+same lookups, lexical and dynamic, as the closures' chain of frames. A body that
+holds a function literal (which would capture such a scope), `$` parameters, a
+let() that warns, or a tail call that does not bind positionally is not generated.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from solidgen.scad import ast
+from solidgen.scad import operators as ops
+from solidgen.scad.context import MISSING, LocalScope, Scope, UserFunction
+from solidgen.scad.limits import MAX_DEPTH, MAX_TAIL_CALLS
+from solidgen.scad.values import UNDEF, FunctionValue, Range
+
+if TYPE_CHECKING:
+    from solidgen.scad.compiled import Compiler
+
+GENERATE_AFTER = 3  # calls of one function definition before its Python code is generated
+MAX_SOURCE_LINES = 4000  # a bigger body stays with the closures (compile() time)
+_FALLBACK: Any = object()  # a call site's target: the closure of the call
+_BUILTIN: Any = object()  # a call site's target: the builtin, generated inline
+_FAST = frozenset(("+", "-", "*", "<", "<=", ">", ">="))
+_COMPREHENSIONS = (ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC)
+
+
+class Unsupported(Exception):
+    """A function body the generator leaves to the closures."""
+
+
+def disabled() -> bool:
+    """Whether SOLIDGEN_NO_CODEGEN=1 turns generation off (to compare with the closures alone)."""
+    return os.environ.get("SOLIDGEN_NO_CODEGEN", "") not in ("", "0")
+
+
+class Generator:
+    """Generates, compiles and caches the Python function of each user function definition
+    (and statement-level comprehension)."""
+
+    def __init__(self, compiler: Compiler) -> None:
+        self.compiler = compiler
+        self.ev = compiler.ev
+        self.enabled = not disabled()
+        # id(function definition or expression) -> (it, its factory or None)
+        self.templates: dict[int, tuple[Any, Callable | None]] = {}
+        self.counts: dict[int, tuple[ast.FunctionDef, int]] = {}  # id(def) -> (def, calls so far)
+        self.globals: dict[str, Any] | None = None  # made on first use: the evaluator is still being set up
+
+    def instance(self, fn: UserFunction) -> Callable | None:
+        """`fn`'s generated function (set on `fn`), or None: declined, or not called often enough yet."""
+        if not self.enabled:
+            fn.generated = None
+            return None
+        definition = fn.definition
+        key = id(definition)
+        entry = self.templates.get(key)
+        if entry is None:
+            count = self.counts.get(key, (definition, 0))[1] + 1
+            if count < GENERATE_AFTER:
+                self.counts[key] = (definition, count)
+                return None
+            entry = self.templates[key] = (definition, self._template(definition))
+        factory = entry[1]
+        fn.generated = None if factory is None else factory(fn.scope)
+        return fn.generated
+
+    def expression(self, e: Any) -> Callable[[Scope], Any] | None:
+        """Generated code of expression `e` as a closure of the scope it is evaluated in, or None."""
+        entry = self.templates.get(id(e))
+        if entry is None:
+            entry = self.templates[id(e)] = (e, self._template(None, e) if self.enabled else None)
+        factory, ev = entry[1], self.ev
+        if factory is None:
+            return None
+        return lambda scope: factory(scope)(scope, ev.depth)
+
+    def _template(self, definition: ast.FunctionDef | None, expression: Any = None) -> Callable | None:
+        """The factory (definition scope -> generated function) of `definition` (or of `expression`,
+        see _Writer), or None."""
+        try:
+            writer = _Writer(self.compiler, definition, expression)
+            source = writer.source()
+            if source.count("\n") > MAX_SOURCE_LINES:
+                return None
+            name = "expression" if definition is None else f"function {definition.name}"
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", SyntaxWarning)
+                code = compile(source, f"<scad {name}>", "exec")
+        except (Unsupported, SyntaxError, RecursionError, MemoryError, ValueError):
+            # compile() refuses nesting past its limits (blocks, indentation, parser stack): the closures run it
+            return None
+        if self.globals is None:
+            self.globals = self._helpers()
+        namespace = {**self.globals, **writer.consts}
+        exec(code, namespace)  # noqa: S102 - source written by _Writer from the ast
+        return namespace["_factory"]
+
+    # ------------------------------------------------------------------ what generated code calls
+
+    def _helpers(self) -> dict[str, Any]:
+        ev, compiler = self.ev, self.compiler
+        undefined_type, apply_of, negate = ops.Undefined, ops.APPLY, ops.negate
+
+        def run_in(closure: Callable, parent: Scope, variables: dict, dyn: Scope, depth: int) -> Any:
+            """`closure` of a scope holding the visible locals, at the generated code's depth."""
+            saved, ev.depth = ev.depth, depth
+            try:
+                return closure(LocalScope(parent, variables, dyn))
+            finally:
+                ev.depth = saved
+
+        def emit_in(emitter: Callable, parent: Scope, variables: dict, dyn: Scope, depth: int, out: list) -> None:
+            saved, ev.depth = ev.depth, depth
+            try:
+                emitter(LocalScope(parent, variables, dyn), out)
+            finally:
+                ev.depth = saved
+
+        def echo_in(args: tuple, parent: Scope, variables: dict, dyn: Scope, depth: int) -> None:
+            saved, ev.depth = ev.depth, depth
+            try:
+                ev.echo(args, LocalScope(parent, variables, dyn))
+            finally:
+                ev.depth = saved
+
+        def undefined(result: Any, pos: ast.Pos, parent: Scope) -> Any:
+            for message in result.logged:  # OpenSCAD logs these on the spot, without a place
+                ev.unplaced_warning(message)
+            ev.local_warner(pos, parent)(result.reason)
+            return UNDEF
+
+        def binary(op: str, a: Any, b: Any, pos: ast.Pos, parent: Scope) -> Any:
+            result = apply_of[op](a, b)
+            return undefined(result, pos, parent) if type(result) is undefined_type else result
+
+        def minus(value: Any, pos: ast.Pos, parent: Scope) -> Any:
+            result = negate(value)
+            return undefined(result, pos, parent) if type(result) is undefined_type else result
+
+        def each(out: list, inner: list, pos: ast.Pos) -> None:
+            for value in inner:
+                kind = type(value)
+                if kind is tuple:
+                    out.extend(value)
+                elif kind is str or kind is Range:
+                    out.extend(ev.iterate(value, pos))
+                else:
+                    out.append(value)
+
+        def hidden(parent: Scope, name: str) -> bool:
+            """Whether a variable `name` of the defining scopes holds a function (it hides the function)."""
+            s: Scope | None = parent
+            while s is not None:
+                variables = s.vars
+                if name in variables:
+                    return type(variables[name]) is FunctionValue
+                s = s.parent
+            return False
+
+        def resolve(targets: list, k: int, site: tuple, parent: Scope) -> Any:
+            """What call site `k` calls from `parent`: _BUILTIN where it was written for the builtin and
+            no user function has the name, else the generated function (or _FALLBACK: the closures);
+            kept in `targets` unless the user function found may be generated later."""
+            name, count, builtin = site
+            s: Scope | None = parent.home
+            fn = None
+            while s is not None and fn is None:
+                fn = s.functions.get(name)
+                s = s.parent
+            if fn is None or builtin:
+                target = _BUILTIN if fn is None and builtin else _FALLBACK
+            else:
+                target = fn.generated
+                if target is MISSING:
+                    target = self.instance(fn)
+                    if target is None and fn.generated is MISSING:
+                        return _FALLBACK  # not called often enough yet: ask again next time
+                if target is None or target.count != count:
+                    target = _FALLBACK
+                else:
+                    library = compiler.library_of(fn)
+                    if library is not None and ev.file_scope(parent) is not library:
+                        target = _FALLBACK  # a call into a used library: its $ variables, the closures' path
+            targets[k] = target
+            return target
+
+        def recursion(target: Callable) -> None:
+            definition = target.definition
+            ev.depth = 0
+            raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.body.pos)
+
+        def tail_limit(definition: ast.FunctionDef) -> None:
+            raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.pos)
+
+        from solidgen.scad.compiled import index_value, member_value
+        from solidgen.scad.functions import LazyArgs
+        bound = LazyArgs.bound
+        return {
+            "_fb": run_in, "_fbe": emit_in, "_echo": echo_in, "_bin": binary, "_neg": minus, "_each": each,
+            "_hidden": hidden, "_resolve": resolve, "_recursion": recursion, "_tail_limit": tail_limit,
+            "_truth": ops.is_true, "_eq": ops.equals, "_index": index_value, "_member": member_value,
+            "_iterate": ev.iterate, "_lazy": lambda thunks: bound(thunks, None), "_calls": ev.calls,
+            "_VN": ev.variable_names, "_UNDEF": UNDEF, "_M": MISSING, "_MAXD": MAX_DEPTH,
+            "_MAXT": MAX_TAIL_CALLS, "_BUILTIN": _BUILTIN, "_FALLBACK": _FALLBACK, "_float": float,
+        }
+
+
+def _uses_literal(e: Any) -> bool:
+    """Whether a function literal occurs anywhere in `e`."""
+    if isinstance(e, ast.FunctionLiteral):
+        return True
+    if isinstance(e, tuple):
+        return any(_uses_literal(x) for x in e)
+    slots = getattr(type(e), "__slots__", None)
+    if slots is None or not hasattr(e, "pos"):
+        return False
+    return any(_uses_literal(getattr(e, name)) for name in slots if name != "pos")
+
+
+def _clean_let(args: tuple[ast.Argument, ...]) -> bool:
+    """A let() the generator binds itself: every value named, each name once, none `$`."""
+    names = [a.name for a in args]
+    return None not in names and len(set(names)) == len(names) and not any(n.startswith("$") for n in names)
+
+
+class _Writer:
+    """Writes the Python source of one function definition (see the module docstring), or of one
+    expression (`definition` None): a function of the scope it is evaluated in and the depth."""
+
+    def __init__(self, compiler: Compiler, definition: ast.FunctionDef | None, expression: Any = None) -> None:
+        self.compiler = compiler
+        self.definition = definition
+        self.body = expression if definition is None else definition.body
+        self.lines: list[str] = []
+        self.level = 0
+        self.consts: dict[str, Any] = {}
+        self.count = 0  # temporaries and constants named so far
+        self.sites = 0  # call sites resolved at run time
+        self.floats: set[str] = set()  # atoms known to be floats (number literals)
+        names = () if definition is None else compiler.parameters(definition.params).names
+        if len(set(names)) != len(names) or any(name.startswith("$") for name in names):
+            raise Unsupported("duplicate or $ parameters")
+        if _uses_literal(self.body):
+            raise Unsupported("function literal")
+        self.params = [f"p{i}" for i in range(len(names))]
+        self.env = dict(zip(names, self.params))
+
+    def source(self) -> str:
+        self.level = 3
+        if self.definition is None:
+            self.line(f"return {self.expr(self.body, self.env, '_d')}")
+        else:
+            self.tail(self.body, self.env, "_d")
+        body = self.lines
+        self.lines, self.level = [], 0
+        self.line("def _factory(_parent):")
+        self.level = 1
+        self.line("_pv = _parent.vars")
+        self.line(f"_T = [None] * {self.sites}")
+        # _n: the tail calls so far (a loop the closures began goes on here)
+        self.line(f"def _impl(_dyn, _d{''.join(', ' + p for p in self.params)}, *, _n=0):")
+        self.level = 2
+        self.line("while True:")
+        self.lines.extend(body)
+        self.level = 1
+        self.line(f"_impl.count = {len(self.params)}")
+        self.line(f"_impl.definition = {self.const(self.definition)}")
+        self.line("return _impl")
+        return "\n".join(self.lines) + "\n"
+
+    # ------------------------------------------------------------------ writing
+
+    def line(self, text: str) -> None:
+        self.lines.append("    " * self.level + text)
+
+    def temp(self, prefix: str = "_t") -> str:
+        self.count += 1
+        return f"{prefix}{self.count}"
+
+    def const(self, value: Any) -> str:
+        name = self.temp("_k")
+        self.consts[name] = value
+        return name
+
+    def assign(self, text: str) -> str:
+        """A temporary holding `text`'s value."""
+        name = self.temp()
+        self.line(f"{name} = {text}")
+        return name
+
+    @staticmethod
+    def scope_vars(env: dict[str, str]) -> str:
+        return "{" + ", ".join(f"{name!r}: {py}" for name, py in env.items()) + "}"
+
+    def fallback(self, e: Any, env: dict[str, str], depth: str) -> str:
+        """`e`'s closure, run in a scope of the visible locals."""
+        closure = self.const(self.compiler(e))
+        return self.assign(f"_fb({closure}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
+
+    def run(self, closure: Any, env: dict[str, str], depth: str) -> None:
+        """A closure run for what it does (assert's check), not its value."""
+        self.line(f"_fb({self.const(closure)}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
+
+    @staticmethod
+    def truth(atom: str) -> str:
+        return f"({atom} if type({atom}) is bool else _truth({atom}))"
+
+    # ------------------------------------------------------------------ tail positions
+
+    def tail(self, e: Any, env: dict[str, str], depth: str) -> None:
+        """Code that returns `e`'s value, or loops for a tail call of the function's own name."""
+        kind = type(e)
+        if kind is ast.Ternary:
+            cond = self.expr(e.cond, env, depth)
+            self.line(f"if {self.truth(cond)}:")
+            self.level += 1
+            self.tail(e.then, env, depth)
+            self.level -= 1
+            self.line("else:")
+            self.level += 1
+            self.tail(e.otherwise, env, depth)
+            self.level -= 1
+        elif kind is ast.Let:
+            if not _clean_let(e.args):
+                raise Unsupported("let() with warnings in tail position")
+            self.tail(e.body, self.bind(e.args, env, depth), depth)
+        elif kind is ast.Assert and e.body is not None:
+            self.run(self.compiler.assert_check(e), env, depth)
+            self.tail(e.body, env, depth)
+        elif kind is ast.Echo and e.body is not None:
+            self.line(f"_echo({self.const(e.args)}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
+            self.tail(e.body, env, depth)
+        elif kind is ast.Call and type(e.callee) is ast.Var and e.callee.name == self.definition.name:
+            if any(a.name is not None for a in e.args) or len(e.args) != len(self.params):
+                raise Unsupported("tail call not bound positionally")
+            atoms = [self.expr(a.value, env, depth) for a in e.args]
+            self.line("_n += 1")
+            self.line(f"if _n >= _MAXT: _tail_limit({self.const(self.definition)})")
+            if atoms:
+                self.line(f"{', '.join(self.params)} = {', '.join(atoms)}")
+            self.line("continue")
+        else:
+            self.line(f"return {self.expr(e, env, depth)}")
+
+    # ------------------------------------------------------------------ expressions
+
+    def expr(self, e: Any, env: dict[str, str], depth: str) -> str:
+        """Code computing `e`; returns an atom (a local name or a literal) holding its value."""
+        kind = type(e)
+        if kind is ast.Number:
+            value = float(e.value)
+            if not math.isfinite(value):
+                return self.const(value)
+            self.floats.add(repr(value))
+            return repr(value)
+        if kind is ast.String:
+            return repr(e.value)
+        if kind is ast.Bool:
+            return "True" if e.value else "False"
+        if kind is ast.Undef:
+            return "_UNDEF"
+        if kind is ast.Var:
+            return self.variable(e, env, depth)
+        if kind is ast.BinaryOp:
+            return self.binary(e, env, depth)
+        if kind is ast.UnaryOp:
+            return self.unary(e, env, depth)
+        if kind is ast.Ternary:
+            return self.ternary(e, env, depth)
+        if kind is ast.Index:
+            v = self.expr(e.value, env, depth)
+            if not v.isidentifier() or v in ("True", "False"):
+                v = self.assign(v)  # a literal: subscripting one reads as a mistake to compile()
+            i = self.expr(e.index, env, depth)
+            return self.assign(f"{v}[int({i})] if type({i}) is float and type({v}) is tuple and {v} "
+                               f"and -1.0 < {i} < len({v}) else _index({v}, {i})")
+        if kind is ast.Member:
+            return self.assign(f"_member({self.expr(e.value, env, depth)}, {e.name!r})")
+        if kind is ast.Vector:
+            return self.vector(e, env, depth)
+        if kind is ast.Range:
+            start = self.expr(e.start, env, depth)
+            step = "1.0" if e.step is None else self.expr(e.step, env, depth)
+            end = self.expr(e.end, env, depth)
+            return self.assign(f"{self.const(self.compiler.range_maker(e))}({start}, {step}, {end})")
+        if kind is ast.Call:
+            return self.call(e, env, depth)
+        if kind is ast.Let and _clean_let(e.args):
+            return self.expr(e.body, self.bind(e.args, env, depth), depth)
+        if kind is ast.Assert:
+            self.run(self.compiler.assert_check(e), env, depth)
+            return "_UNDEF" if e.body is None else self.expr(e.body, env, depth)
+        if kind is ast.Echo and e.body is not None:
+            self.line(f"_echo({self.const(e.args)}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
+            return self.expr(e.body, env, depth)
+        return self.fallback(e, env, depth)
+
+    def variable(self, e: ast.Var, env: dict[str, str], depth: str) -> str:
+        if e.name.startswith("$"):
+            return self.fallback(e, env, depth)
+        local = env.get(e.name)
+        if local is not None:
+            return local
+        name = self.assign(f"_pv.get({e.name!r}, _M)")
+        self.line(f"if {name} is _M: {name} = {self.const(self.compiler(e))}(_parent)")
+        return name
+
+    def bind(self, args: tuple[ast.Argument, ...], env: dict[str, str], depth: str) -> dict[str, str]:
+        """let()'s bindings in order, each seeing those before: the environment after them."""
+        inner = dict(env)
+        for arg in args:
+            inner[arg.name] = self.expr(arg.value, inner, depth)  # an atom: a fresh temporary or literal
+        return inner
+
+    def binary(self, e: ast.BinaryOp, env: dict[str, str], depth: str) -> str:
+        op = e.op
+        if op == "&&" or op == "||":
+            a = self.expr(e.left, env, depth)
+            result = self.temp()
+            self.line(f"if {'not ' if op == '&&' else ''}{self.truth(a)}:")
+            self.level += 1
+            self.line(f"{result} = {op == '||'}")
+            self.level -= 1
+            self.line("else:")
+            self.level += 1
+            b = self.expr(e.right, env, depth)
+            self.line(f"{result} = {self.truth(b)}")
+            self.level -= 1
+            return result
+        b = self.expr(e.right, env, depth)  # OpenSCAD 2021.01 evaluates the right operand first
+        a = self.expr(e.left, env, depth)
+        guard = " and ".join(f"type({x}) is float" for x in (a, b) if x not in self.floats) or "True"
+        general = f"_bin({op!r}, {a}, {b}, {self.const(e.pos)}, _parent)"
+        if op in _FAST:
+            return self.assign(f"({a} {op} {b}) if {guard} else {general}")
+        if op == "==" or op == "!=":
+            negation = "not " if op == "!=" else ""
+            return self.assign(f"({a} {op} {b}) if {guard} else {negation}_eq({a}, {b})")
+        if op == "/":
+            return self.assign(f"({a} / {b}) if {guard} and {b} != 0.0 else {general}")
+        return self.assign(general)
+
+    def unary(self, e: ast.UnaryOp, env: dict[str, str], depth: str) -> str:
+        v = self.expr(e.operand, env, depth)
+        if e.op == "-":
+            return self.assign(f"-{v} if type({v}) is float else _neg({v}, {self.const(e.pos)}, _parent)")
+        if e.op == "!":
+            return self.assign(f"not {self.truth(v)}")
+        if e.op == "+":
+            return v
+        raise Unsupported(f"unary {e.op}")
+
+    def ternary(self, e: ast.Ternary, env: dict[str, str], depth: str) -> str:
+        cond = self.expr(e.cond, env, depth)
+        result = self.temp()
+        self.line(f"if {self.truth(cond)}:")
+        self.level += 1
+        self.line(f"{result} = {self.expr(e.then, env, depth)}")
+        self.level -= 1
+        self.line("else:")
+        self.level += 1
+        self.line(f"{result} = {self.expr(e.otherwise, env, depth)}")
+        self.level -= 1
+        return result
+
+    def vector(self, e: ast.Vector, env: dict[str, str], depth: str) -> str:
+        if not any(isinstance(item, _COMPREHENSIONS) for item in e.items):
+            atoms = [self.expr(item, env, depth) for item in e.items]
+            return self.assign(f"({', '.join(atoms)}{',' if len(atoms) == 1 else ''})")
+        out = self.temp("_o")
+        self.line(f"{out} = []")
+        for item in e.items:
+            self.emit(item, env, depth, out)
+        return self.assign(f"tuple({out})")
+
+    # ------------------------------------------------------------------ list comprehensions
+
+    def emit(self, item: Any, env: dict[str, str], depth: str, out: str) -> None:
+        """Code appending what list element `item` makes to the list `out`."""
+        kind = type(item)
+        if kind is ast.LcFor and all(a.name is not None and not a.name.startswith("$") for a in item.args):
+            inner, pos = dict(env), self.const(item.pos)
+            self.compiler.ev.variable_names.update(a.name for a in item.args)  # as comprehension_scopes does
+            for arg in item.args:  # several variables nest, the first outermost
+                values = self.expr(arg.value, inner, depth)
+                variable = self.temp("_v")
+                self.line(f"for {variable} in ({values} if type({values}) is tuple else _iterate({values}, {pos})):")
+                self.level += 1
+                inner[arg.name] = variable
+            self.emit(item.body, inner, depth, out)
+            self.level -= len(item.args)
+        elif kind is ast.LcIf:
+            cond = self.expr(item.cond, env, depth)
+            self.line(f"if {self.truth(cond)}:")
+            self.level += 1
+            self.emit(item.then, env, depth, out)
+            self.level -= 1
+            if item.otherwise is not None:
+                self.line("else:")
+                self.level += 1
+                self.emit(item.otherwise, env, depth, out)
+                self.level -= 1
+        elif kind is ast.LcLet and _clean_let(item.args):
+            self.emit(item.body, self.bind(item.args, env, depth), depth, out)
+        elif kind is ast.LcEach:
+            inner_out = self.temp("_o")
+            self.line(f"{inner_out} = []")
+            self.emit(item.body, env, depth, inner_out)
+            self.line(f"_each({out}, {inner_out}, {self.const(item.pos)})")
+        elif isinstance(item, _COMPREHENSIONS):
+            emitter = self.const(self.compiler.emitter(item))
+            self.line(f"_fbe({emitter}, _parent, {self.scope_vars(env)}, _dyn, {depth}, {out})")
+        else:
+            self.line(f"{out}.append({self.expr(item, env, depth)})")
+
+    # ------------------------------------------------------------------ calls
+
+    def call(self, e: ast.Call, env: dict[str, str], depth: str) -> str:
+        """A call by name: the builtin where no function of its name was defined when the code was
+        written, else the user function called directly; whatever the name resolves to at run time
+        otherwise (or a variable holding a function), the closure of the call."""
+        if type(e.callee) is not ast.Var or e.callee.name.startswith("$") or e.callee.name in env:
+            return self.fallback(e, env, depth)  # a local may hold a function literal: the closures decide
+        name = e.callee.name
+        positional = all(a.name is None for a in e.args)
+        builtin = name not in self.compiler.ev.function_names and self.inlines_builtin(e, env)
+        if not builtin and not positional:
+            return self.fallback(e, env, depth)
+        k = self.sites
+        self.sites += 1
+        site = self.const((name, len(e.args), builtin))
+        result, target = self.temp(), self.temp("_g")
+        self.line(f"{target} = _T[{k}]")
+        self.line(f"if {target} is None: {target} = _resolve(_T, {k}, {site}, _parent)")
+        self.line(f"if {target} is _FALLBACK or ({name!r} in _VN and _hidden(_parent, {name!r})):")
+        self.line(f"    {result} = _fb({self.const(self.compiler(e))}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
+        self.line("else:")
+        self.level += 1
+        if builtin:
+            self.line(f"{result} = {self.builtin(e, env, depth)}")
+        else:
+            self.direct(e, env, depth, target, result)
+        self.level -= 1
+        return result
+
+    def direct(self, e: ast.Call, env: dict[str, str], depth: str, target: str, result: str) -> None:
+        """The call of a generated function: on the call stack and one level deeper before its
+        arguments are evaluated (as the closures' call_user does)."""
+        self.line(f"_calls.append({self.const((e.callee.name, e.pos))})")
+        self.line("try:")
+        self.level += 1
+        self.line(f"if {depth} >= _MAXD: _recursion({target})")
+        inner = self.assign(f"{depth} + 1")
+        atoms = [self.expr(a.value, env, inner) for a in e.args]
+        self.line(f"{result} = {target}(_dyn, {inner}{''.join(', ' + a for a in atoms)})")
+        self.level -= 1
+        self.line("finally:")
+        self.line("    _calls.pop()")
+
+    def inlines_builtin(self, e: ast.Call, env: dict[str, str]) -> bool:
+        """Whether the builtin of this name can run from generated code (the rest: the closures)."""
+        name = e.callee.name
+        if name == "parent_module" or self.compiler.ev.builtin_function(name) is None:
+            return False
+        if name == "is_undef" and len(e.args) == 1 and isinstance(e.args[0].value, ast.Var):
+            return e.args[0].value.name in env
+        return True
+
+    def builtin(self, e: ast.Call, env: dict[str, str], depth: str) -> str:
+        """Code calling the builtin of `e`'s name, as compiled.Compiler._builtin's closure does."""
+        from solidgen.scad.compiled import _builtin_order, _builtin_tables
+        name, compiler = e.callee.name, self.compiler
+        if name == "is_undef" and len(e.args) == 1 and isinstance(e.args[0].value, ast.Var):
+            return self.assign(f"{env[e.args[0].value.name]} is _UNDEF")  # a local: never unknown
+        invoke = self.const(compiler.builtin_invoker(e, compiler.ev.builtin_function(name)))
+        ordered = _builtin_order(e.args)
+        type_tests, _, _, unary = _builtin_tables()
+        if len(ordered) == 1 and (name in type_tests or name in unary or name == "len"):
+            v = self.expr(ordered[0].value, env, depth)
+            if name in type_tests:
+                return self.assign(f"{self.const(type_tests[name])}({v})")
+            if name in unary:
+                return self.assign(f"_float({self.const(unary[name])}({v})) if type({v}) is float "
+                                   f"else {invoke}([{v}])")
+            return self.assign(f"_float(len({v})) if type({v}) is tuple or (type({v}) is str and {v}.isascii()) else {invoke}([{v}])")
+        if all(self.pure(a.value, env) for a in ordered):
+            atoms = [self.expr(a.value, env, depth) for a in ordered]
+            return self.assign(f"{invoke}([{', '.join(atoms)}])")
+        thunks = []  # a builtin reads its arguments when it needs them (some never)
+        for arg in ordered:
+            thunk = self.temp("_a")
+            self.line(f"def {thunk}(_s):")
+            self.level += 1
+            self.line(f"return {self.expr(arg.value, env, depth)}")
+            self.level -= 1
+            thunks.append(thunk)
+        return self.assign(f"{invoke}(_lazy([{', '.join(thunks)}]))")
+
+    def pure(self, e: Any, env: dict[str, str]) -> bool:
+        """Whether evaluating `e` can neither warn nor fail (so it may be evaluated early)."""
+        kind = type(e)
+        if kind in (ast.Number, ast.String, ast.Bool, ast.Undef):
+            return True
+        if kind is ast.Var:
+            return e.name in env
+        if kind is ast.Index:
+            return self.pure(e.value, env) and self.pure(e.index, env)
+        if kind is ast.Member:
+            return self.pure(e.value, env)
+        if kind is ast.Vector:
+            return all(not isinstance(item, _COMPREHENSIONS) and self.pure(item, env) for item in e.items)
+        return False
