@@ -74,7 +74,8 @@ STALE: dict[str, str] = {
     "echotest/echo": ("the expected file belongs to another input: one empty `ECHO: ` line, while "
                       "examples/Functions/echo.scad (the only input of that name) echoes 14 lines"),
     "echotest/ord-tests": ("the expected file is a later OpenSCAD's: its ord() warnings have a comma before "
-                           "' in file' that 2021.01 does not print (solidgen prints 2021.01's words, as "
+                           "' in file' that 2021.01 does not print, and 'is not valid utf8 string' where "
+                           "2021.01 says 'is not a valid utf8 string' (solidgen prints 2021.01's words, as "
                            "tests/scad/recorded_functions.py records them)"),
     "dumptest/circle": f"{_OLD_FORMAT}, of another input: a circle(r = 1), where dxf/circle.scad imports "
                        "circle.dxf twice",
@@ -87,13 +88,7 @@ STALE: dict[str, str] = {
 }
 
 # Cases solidgen fails, each with its cause ("group/name" -> cause).
-KNOWN: dict[str, str] = {
-    **STALE,
-    "echotest/ord-tests": STALE["echotest/ord-tests"] + "; besides, the file holds invalid UTF-8 (line 46) and "
-                          "solidgen.scad.loader reads such a file as Latin-1 as a whole, so its UTF-8 strings "
-                          "turn to mojibake (len 14 for 10 characters) and ord() never warns 'is not valid utf8 "
-                          "string'",
-}
+KNOWN: dict[str, str] = dict(STALE)
 
 # Cases the openscad 2021.01 binary fails, each with its cause.
 KNOWN_BINARY: dict[str, str] = dict(STALE)

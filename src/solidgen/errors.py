@@ -45,3 +45,7 @@ class FileFormatError(SolidgenError):
 
 class GeometryWarning(UserWarning):
     """A soft problem OpenSCAD only warns about (in OpenSCAD's words); evaluation goes on."""
+
+
+class GeometryErrorWarning(GeometryWarning):
+    """A problem OpenSCAD prints as an ERROR while rendering and yet goes on (that object is empty)."""

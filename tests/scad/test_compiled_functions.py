@@ -77,7 +77,7 @@ def test_tail_call_arguments_warn_once_per_call_site() -> None:
 
 def test_non_tail_recursion_stops_with_openscads_error() -> None:
     with pytest.raises(ScadRuntimeError, match="Recursion detected calling function 'r'"):
-        evaluate_source("function r(n) = n == 0 ? 0 : 1 + r(n - 1); echo(r(5000));")
+        evaluate_source("function r(n) = n == 0 ? 0 : 1 + r(n - 1); echo(r(8596));")  # openscad's limit
 
 
 def test_defaults_and_extra_arguments() -> None:

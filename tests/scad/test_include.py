@@ -1,9 +1,10 @@
-"""include splices text, use imports only modules and functions; the search path and the Latin-1 fallback."""
+"""include splices text, use imports only modules and functions; the search path and files that are not UTF-8."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from solidgen.scad import utf8
 from solidgen.scad.evaluator import evaluate_file
 
 
@@ -48,8 +49,9 @@ def test_missing_include_warns(tmp_path: Path) -> None:
 
 
 def test_latin1_file(tmp_path: Path) -> None:
+    """openscad 2021.01 keeps the byte: its .echo file holds b'ECHO: "caf\\xe9"' (see scad.utf8)."""
     main = write(tmp_path, "main.scad", b'echo("caf\xe9");\n')
-    assert evaluate_file(main).echo == ['ECHO: "caf\u00e9"']
+    assert [utf8.encode(line) for line in evaluate_file(main).echo] == [b'ECHO: "caf\xe9"']
 
 
 def test_defines_override_top_level(tmp_path: Path) -> None:

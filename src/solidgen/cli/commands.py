@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -171,6 +173,9 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
         raise SolidgenError(f"{output}: unknown output format {suffix!r}; expected one of {', '.join(known)}")
     if ray_cast and suffix != ".png":
         raise SolidgenError(f"--preview draws a picture: the output must be .png, got {output.name}")
+    if not output.parent.is_dir():  # openscad checks this first, in these words, and stops
+        print(f"\n'{output.parent}' is not a directory for output file {output} - Skipping\n", file=sys.stderr)
+        raise SystemExit(1)
     run = scad_options.run_making(model, flags, preview=ray_cast or suffix in (".echo", ".csg"))
     lines = scad_options.quiet_lines(run.lines) if flags.quiet else run.lines
     if suffix == ".echo":
@@ -181,11 +186,61 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
         return
     if run.syntax_error is not None:
         raise run.syntax_error  # file:line:column with the line and a caret (the .echo file has openscad's words)
-    for line in lines:
-        print(line, file=sys.stderr)
+    scad_options.print_lines(lines)
+    with _render_warnings_stop(flags):
+        _write_scad_output(run, model, output, suffix, flags, camera=camera, width=width, height=height,
+                           edges=edges, axes=axes, ray_cast=ray_cast, ascii_stl=ascii_stl)
+    scad_options.write_deps(run, model, output, flags)
+
+
+@contextlib.contextmanager
+def _render_warnings_stop(flags: OpenScadFlags) -> Iterator[None]:
+    """With `--hardwarnings`, a WARNING while rendering (a missing import() file) ends the run as
+    openscad 2021.01 ends it: the line (unless -q), exit 1, no file written."""
+    if not flags.hardwarnings:
+        yield
+        return
+    import sys
+    import warnings
+
+    from solidgen.errors import GeometryErrorWarning, GeometryWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GeometryWarning)
+        warnings.simplefilter("always", GeometryErrorWarning)  # an ERROR openscad goes on after, even so
+        try:
+            yield
+        except GeometryWarning as stop:
+            if not flags.quiet:
+                print(f"WARNING: {stop}", file=sys.stderr)
+            raise SystemExit(1) from None
+
+
+def _write_tree(output: Path, model: Path, text: str) -> None:
+    """The .csg file: openscad 2021.01 writes it from the input file's folder, so a relative -o path
+    names a file there; a folder missing there is its message, and exit 0."""
+    import sys
+
+    from solidgen.io.atomic import atomic_write
+    from solidgen.scad.utf8 import encode
+
+    target = output if output.is_absolute() else model.parent / output
+    if not target.parent.is_dir():
+        print(f'Can\'t open file "{output}" for export', file=sys.stderr)
+        return
+    atomic_write(target, encode(text))
+
+
+def _write_scad_output(run, model: Path, output: Path, suffix: str, flags: OpenScadFlags, *, camera: str | None,
+                       width: int, height: int, edges: bool, axes: bool, ray_cast: bool, ascii_stl: bool) -> None:
+    """The geometry (or tree) of a finished .scad run, written as openscad writes it."""
+    import sys
+
+    from solidgen.io.atomic import atomic_write
+
     if suffix == ".csg":
         # openscad writes the tree of a stopped run as an empty one, and exits 0
-        atomic_write(output, (run.result.csg() if run.stopped is None else "") + "\n")
+        _write_tree(output, model, (run.result.csg() if run.stopped is None else "") + "\n")
     elif run.stopped is not None or not run.result.nodes:
         print("Current top level object is empty.", file=sys.stderr)  # openscad's words, and exit 1
         raise SystemExit(1)
@@ -202,7 +257,6 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
             raise SystemExit(1)                                           # words, exit 1, no file
         _write(run.result.root, output, suffix, camera=camera, width=width, height=height, edges=edges,
                axes=axes, projection=flags.projection, ascii_stl=ascii_stl, fit=(flags.viewall, flags.autocenter))
-    scad_options.write_deps(run, model, output, flags)
 
 
 def _solid_report(value) -> dict[str, str]:

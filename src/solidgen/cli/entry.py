@@ -15,10 +15,10 @@ DEBUG = {"on": False}  # set by `--debug` (cli.main's root callback)
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:  # noqa: ANN001
-    from solidgen.errors import GeometryWarning
+    from solidgen.errors import GeometryErrorWarning, GeometryWarning
 
     if issubclass(category, GeometryWarning):
-        print(f"WARNING: {message}", file=sys.stderr)
+        print(f"{'ERROR' if issubclass(category, GeometryErrorWarning) else 'WARNING'}: {message}", file=sys.stderr)
     else:
         print(warnings.formatwarning(message, category, filename, lineno, line), end="", file=sys.stderr)
 

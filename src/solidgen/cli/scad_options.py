@@ -443,9 +443,25 @@ def run(path: Path, flags: OpenScadFlags, *, preview: bool, values: dict[str, ob
     return ScadRun(result, list(result.log), loader, tree=tree)
 
 
-def echo_text(lines: list[str]) -> str:
-    """The .echo file's text: one line each, as OpenSCAD writes it."""
-    return "".join(f"{line}\n" for line in lines)
+def echo_text(lines: list[str]) -> bytes:
+    """The .echo file's bytes: one line each, as OpenSCAD writes it (a string's invalid UTF-8
+    bytes come out as the source held them)."""
+    from solidgen.scad.utf8 import encode
+
+    return encode("".join(f"{line}\n" for line in lines))
+
+
+def print_lines(lines: list[str]) -> None:
+    """OpenSCAD's messages on stderr, byte for byte as `echo_text` writes them."""
+    import sys
+
+    stream = getattr(sys.stderr, "buffer", None)
+    if stream is None:  # a text-only stand-in (an embedding program's): it takes the text as it is
+        sys.stderr.write("".join(f"{line}\n" for line in lines))
+        return
+    sys.stderr.flush()
+    stream.write(echo_text(lines))
+    stream.flush()
 
 
 def quiet_lines(lines: list[str]) -> list[str]:

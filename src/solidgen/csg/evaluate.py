@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 
 from solidgen.csg import nodes as N
-from solidgen.errors import GeometryWarning, InvalidArgument
+from solidgen.errors import GeometryErrorWarning, GeometryWarning, InvalidArgument
 from solidgen.geom import extrude, offset, ops, primitives
 from solidgen.geom.shape import Shape
 from solidgen.geom.solid import Solid
@@ -229,6 +229,8 @@ def _square(node: N.Square, _: list) -> Value:
 
 @_rule(N.Unreadable)
 def _unreadable(node: N.Unreadable, _: list) -> Value:
+    if node.problem:  # OpenSCAD prints it while rendering, and goes on
+        warnings.warn(node.problem, GeometryErrorWarning, stacklevel=2)
     return Shape() if node.dim == 2 else Solid.empty()
 
 
@@ -280,11 +282,14 @@ def _surface(node: N.Surface, _: list) -> Value:
 
 @_rule(N.Text)
 def _text(node: N.Text, _: list) -> Value:
-    from solidgen.geom.text import text
+    from solidgen.geom.text import HALIGNS, VALIGNS, text
 
     if not math.isfinite(node.size):  # OpenSCAD draws nothing at an infinite size, and says nothing
         return Shape()
-    return text(node.text, size=node.size, font=node.font, halign=node.halign, valign=node.valign,
+    # a .scad text() keeps an unknown alignment as written; OpenSCAD lays it out as the default
+    halign = node.halign if node.halign in HALIGNS else "left"
+    valign = node.valign if node.valign in VALIGNS else "baseline"
+    return text(node.text, size=node.size, font=node.font, halign=halign, valign=valign,
                 spacing=node.spacing, direction=node.direction, language=node.language,
                 script=node.script or "latin", fn=node.fn, fa=node.fa, fs=node.fs)
 
@@ -424,7 +429,13 @@ def _rotate_extrude(node: N.RotateExtrude, values: list[Value]) -> Value:
         return Solid()
     max_x = max(float(np.abs(p[:, 0]).max()) for p in shape.polygons())
     fragments = get_fragments_from_r(max_x, node.fn, node.fs, node.fa)
-    return extrude.rotate_extrude(shape, angle=node.angle, fragments=fragments)
+    try:
+        return extrude.rotate_extrude(shape, angle=node.angle, fragments=fragments)
+    except InvalidArgument as problem:  # a profile across the Y axis
+        if not node.scad:
+            raise
+        warnings.warn(str(problem), GeometryErrorWarning, stacklevel=2)  # OpenSCAD: ERROR, nothing, go on
+        return Solid()
 
 
 @_rule(N.Offset)

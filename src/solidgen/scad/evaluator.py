@@ -322,6 +322,7 @@ class Evaluator(Expressions):
                                                deprecate=self.deprecate, directory=self.directory_of(call.pos),
                                                document_root=self.main_dir,
                                                check_ranges=self.check_parameter_ranges, line=call.pos[1],
+                                               place=lambda: self.where(call.pos),
                                                note=self.result.log.append,
                                                deprecate_here=lambda message: self.deprecate(message, call.pos)))
                 log.extend(later)
@@ -555,7 +556,7 @@ def evaluate_source(text: str, *, filename: str = "<string>", defines: dict[str,
 
 def evaluate_file(path: str | Path, *, defines: dict[str, Value] | None = None,
                   search_path: list[Path] | None = None, preview: bool = False) -> Result:
-    """Evaluate a .scad file (UTF-8, or Latin-1 where that fails); see `evaluate_source`."""
+    """Evaluate a .scad file (UTF-8, its invalid bytes kept as OpenSCAD keeps them); see `evaluate_source`."""
     path = Path(path)
     return evaluate_source(read_source(path), filename=str(path), defines=defines, search_path=search_path,
                            preview=preview)

@@ -15,12 +15,13 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from solidgen.scad import ast
+from solidgen.scad import ast, utf8
 from solidgen.scad.compiled import Compiler
 from solidgen.scad.context import MISSING, Scope
 from solidgen.scad.limits import (  # noqa: F401 (re-exported)
     MAX_DEPTH,
     MAX_LOOP,
+    MAX_MODULE_DEPTH,
     MAX_RANGE,
     MAX_TAIL_CALLS,
     MAX_TRACE,
@@ -201,7 +202,7 @@ class Expressions:
 
     def enter(self, kind: str, name: str, pos: ast.Pos) -> None:
         self.depth += 1
-        if self.depth > MAX_DEPTH:
+        if self.depth > MAX_MODULE_DEPTH:
             self.depth = 0
             raise self.error(f"Recursion detected calling {kind} '{name}'", pos)
 
@@ -250,7 +251,7 @@ class Expressions:
         if isinstance(value, tuple):
             return iter(value)
         if isinstance(value, str):
-            return iter(tuple(value))
+            return iter(utf8.characters(value))
         return iter(() if value is UNDEF else (value,))
 
     def range_values(self, r: Range, pos: ast.Pos) -> list[float]:

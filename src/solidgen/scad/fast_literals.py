@@ -21,7 +21,7 @@ from solidgen.scad import ast
 
 # The NUMBER terminal of grammar.lark (tests/scad/test_parser_fast.py checks they agree).
 NUMBER = r"(?:\d*\.\d+|\d+\.\d*)(?:[eE][+-]?\d+)?|\d+[eE][+-]\d+|\d+(?:[eE]\d+)?(?![A-Za-z0-9_])"
-WS = r"[ \t\r\n\u00a0]"
+WS = r"[ \t\r\n\u00a0\udca0]"  # \udca0: a Latin-1 no-break space, a raw byte (see scad.utf8)
 # NUMBER where a separator (whitespace, "," or "]") must follow: the same
 # matches, without NUMBER's backtracking (checked by tests/scad/test_parser_fast.py)
 NUMBER_IN_VECTOR = r"(?:\d++(?:\.\d*+)?+|\.\d++)(?:[eE][+-]?+\d++)?+"

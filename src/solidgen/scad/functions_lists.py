@@ -6,6 +6,7 @@ import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
+from solidgen.scad import utf8
 from solidgen.scad.format import echo_repr, str_text
 from solidgen.scad.operators import equals, is_true, binary
 from solidgen.scad.values import UNDEF, Range, Value
@@ -106,12 +107,14 @@ def cross(call: Call) -> Value:
 
 
 def len_(call: Call) -> Value:
-    """`len(x)`: code points of a string, elements of a vector."""
+    """`len(x)`: characters of a string (glib's count, see scad.utf8), elements of a vector."""
     args = call.all_args()
     if len(args) != 1:
         call.argcount_warning("len")
         return UNDEF
-    if isinstance(args[0], str | tuple):
+    if isinstance(args[0], str):
+        return float(utf8.length(args[0]))
+    if isinstance(args[0], tuple):
         return float(len(args[0]))
     call.convert_warning("len")
     return UNDEF
@@ -168,8 +171,8 @@ def lookup(call: Call) -> Value:
 
 
 def str_(call: Call) -> Value:
-    """`str(a, b, ...)`: the arguments' text, concatenated."""
-    return "".join(str_text(v) for v in call.all_args())
+    """`str(a, b, ...)`: the arguments' text, concatenated (raw bytes joined as bytes join)."""
+    return utf8.canonical("".join(str_text(v) for v in call.all_args()))
 
 
 def _chr_text(v: Value) -> str:
@@ -202,6 +205,9 @@ def ord_(call: Call) -> Value:
     v = args[0]
     if not isinstance(v, str):
         call.warn(f"ord() argument {echo_repr(v)} is not of type string")
+        return UNDEF
+    if utf8.has_raw_bytes(v):  # 2021.01 validates the whole string, not only its first character
+        call.warn(f"ord() argument '{v}' is not a valid utf8 string")
         return UNDEF
     return float(ord(v[0])) if v else UNDEF
 
@@ -303,6 +309,14 @@ def _find(pred: Callable[[int], bool], size: int, per_match: int) -> list[int]:
     return hits
 
 
+def _first_character(text: str) -> str:
+    """A search table entry's key: its first character ("" for none)."""
+    if not utf8.has_raw_bytes(text):
+        return text[:1]
+    chars = utf8.characters(text)
+    return chars[0] if chars else ""
+
+
 def search(call: Call) -> Value:
     """`search(find, table[, num_returns_per_match[, index_col_num]])`, every form of 2021.01."""
     args = call.all_args()
@@ -318,8 +332,9 @@ def search(call: Call) -> Value:
         return tuple(float(j) for j in _scan(find, rows, col, per_match))
     if isinstance(find, str):
         if isinstance(table, str):
-            for ch in find:
-                hits = _find(lambda j: table[j] == ch, len(table), per_match)
+            letters = utf8.characters(table)
+            for ch in utf8.characters(find):
+                hits = _find(lambda j: letters[j] == ch, len(letters), per_match)
                 _collect(hits, per_match, out, False)
             return tuple(out)
         for j, entry in enumerate(rows):
@@ -327,8 +342,8 @@ def search(call: Call) -> Value:
                 call.warn(f"Invalid entry in search vector at index {j}, required number of values "
                           f"in the entry: {col + 1}. Invalid entry: {echo_repr(entry)}")
                 return ()
-        keys = [str_text(entry[col])[:1] for entry in rows]  # type: ignore[index]
-        for ch in find:
+        keys = [_first_character(str_text(entry[col])) for entry in rows]  # type: ignore[index]
+        for ch in utf8.characters(find):
             hits = _find(lambda j: keys[j] == ch, len(rows), per_match)
             if not hits:
                 call.warn(f'search term not found: "{ch}"')

@@ -1,4 +1,4 @@
-"""Finding and reading .scad files for include/use: the search path, the Latin-1 fallback, a parse cache.
+"""Finding and reading .scad files for include/use: the search path, byte-keeping decoding, a parse cache.
 
 Parsed library files are cached twice: in memory per `Loader`, and on disk across
 processes (`parse_file`), so a program that includes BOSL2 does not parse its
@@ -28,6 +28,7 @@ from typing import ClassVar
 
 from solidgen.scad import ast
 from solidgen.scad.parser import parse
+from solidgen.scad.utf8 import decode
 
 BUILTIN_LIBRARY = Path("/usr/share/openscad/libraries")
 
@@ -44,15 +45,8 @@ def default_search_path() -> list[Path]:
 
 
 def read_source(path: Path) -> str:
-    """A file's text: UTF-8, or Latin-1 where that fails (OpenSCAD reads bytes)."""
-    return _decode(path.read_bytes())
-
-
-def _decode(data: bytes) -> str:
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError:
-        return data.decode("latin-1")
+    """A file's text as UTF-8 whose invalid bytes stay bytes (OpenSCAD reads bytes; see scad.utf8)."""
+    return decode(path.read_bytes())
 
 
 @dataclass
@@ -102,7 +96,7 @@ def cache_dir() -> Path | None:
 
 
 _PARSER_SOURCES = ("ast.py", "build.py", "fast_literals.py", "fast_parser.py", "literals.py", "parser.py",
-                   "lark_parser.py", "loader.py", "grammar.lark")
+                   "lark_parser.py", "loader.py", "utf8.py", "grammar.lark")
 
 
 @functools.cache
@@ -141,7 +135,7 @@ def parse_file(path: Path) -> ast.File:
     cached = _read_entry(entry, key)
     if cached is not None:
         return cached
-    tree = parse(_decode(data), filename=str(path))
+    tree = parse(decode(data), filename=str(path))
     _write_entry(entry, key, tree)
     return tree
 

@@ -41,6 +41,7 @@ class BuiltinCall:
     document_root: Path | None = None  # the main file's folder: where OpenSCAD looks for a file next
     check_ranges: bool = False  # --check-parameter-ranges: warn of sizes and radii out of range
     line: int = 0  # the call's line (OpenSCAD names it when an imported file is missing)
+    place: Callable[[], str] = field(default=lambda: "")  # where messages place it: " in file f.scad, line 3"
 
     def bind(self, *names: str, also: tuple[str, ...] = ()) -> dict[str, Value]:
         """Positional arguments to `names` in order, then named ones ($ names left out).
@@ -242,6 +243,17 @@ def polyhedron(call: BuiltinCall) -> N.Node | None:
     return api.polyhedron(points, faces, convexity=convexity)
 
 
+def _unconvertible_point(call: BuiltinCall, points: Value) -> str:
+    """OpenSCAD's ERROR, printed on rendering, for a polygon's first point that is not two finite
+    numbers ("" where points is no vector at all: that polygon is silently empty)."""
+    if not isinstance(points, tuple):
+        return ""
+    for i, q in enumerate(points):
+        if not (isinstance(q, tuple) and len(q) == 2 and all(type(x) is float and math.isfinite(x) for x in q)):
+            return f"Unable to convert points[{i}] = {call.show(q)} to a vec2 of numbers{call.place()}"
+    return ""
+
+
 def polygon(call: BuiltinCall) -> N.Node | None:
     p = call.bind("points", "paths", "convexity")
     _primitive_specials(call)
@@ -249,10 +261,10 @@ def polygon(call: BuiltinCall) -> N.Node | None:
     if points is not None and not all(len(q) == 2 and all(map(math.isfinite, q)) for q in p["points"]):
         points = None  # OpenSCAD 2021.01 takes only finite [x, y] points; it dumps the others as given
     convexity = _convexity(p.get("convexity", UNDEF))
-    if points is None:  # kept by OpenSCAD as polygon(points = undef, ...), silently
+    if points is None:  # kept by OpenSCAD as polygon(points = undef, ...)
         return N.Unreadable(primitive="polygon", dimension=2, arguments=(
             f"points = {call.show(p.get('points', UNDEF))}, paths = {call.show(p.get('paths', UNDEF))}, "
-            f"convexity = {convexity}"))
+            f"convexity = {convexity}"), problem=_unconvertible_point(call, p.get("points", UNDEF)))
     paths = _index_lists(p.get("paths", UNDEF))
     return api.polygon(points, paths, convexity=convexity)
 
@@ -422,8 +434,9 @@ def rotate_extrude(call: BuiltinCall) -> N.Node:
         call.warn(f"rotate_extrude(..., origin={call.show(origin)}) could not be converted")
     angle = _finite(p.get("angle", UNDEF))
     children = _file_child(call, p) or call.children
-    return api.rotate_extrude(children, angle=360.0 if angle is None else angle,
+    node = api.rotate_extrude(children, angle=360.0 if angle is None else angle,
                               convexity=_convexity(p.get("convexity", UNDEF), 2), **_specials(call))
+    return replace(node, scad=True)  # a profile across the Y axis is then OpenSCAD's ERROR, and nothing
 
 
 def offset(call: BuiltinCall) -> N.Node:
@@ -451,6 +464,8 @@ def minkowski(call: BuiltinCall) -> N.Node:
 
 
 def text(call: BuiltinCall) -> N.Node:
+    from solidgen.geom.text import HALIGNS, VALIGNS  # the text machinery only where text() is used
+
     p = call.bind("text", "size", "font", "direction", "language", "script", "halign", "valign", "spacing")
 
     def word(name: str, default: str | None) -> str | None:
@@ -463,10 +478,15 @@ def text(call: BuiltinCall) -> N.Node:
     # HarfBuzz reads a direction by its first letter ("ltl" is ltr); anything else is ltr
     given = (word("direction", "") or "")[:1].lower()
     direction = {"l": "ltr", "r": "rtl", "t": "ttb", "b": "btt"}.get(given, "ltr")
-    return api.text(shown, 10.0 if size is None else size, word("font", ""),
-                    halign=word("halign", "left") or "left", valign=word("valign", "baseline") or "baseline",
+    halign, valign = word("halign", "left") or "left", word("valign", "baseline") or "baseline"
+    node = api.text(shown, 10.0 if size is None else size, word("font", ""),
+                    halign=halign if halign in HALIGNS else "left",
+                    valign=valign if valign in VALIGNS else "baseline",
                     spacing=1.0 if spacing is None else spacing, direction=direction,
                     language=word("language", "en") or "en", script=word("script", None), **_specials(call))
+    # an unknown alignment ("middle", "TOP") is laid out as the default, silently, and the tree
+    # keeps the word as given (OpenSCAD 2021.01's dump shows it)
+    return replace(node, halign=halign, valign=valign)
 
 
 def _file(call: BuiltinCall, value: Value) -> str | None:

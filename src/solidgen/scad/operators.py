@@ -12,6 +12,7 @@ import sys
 from collections.abc import Callable
 from operator import mul as _times
 
+from solidgen.scad import utf8
 from solidgen.scad.values import (
     UNDEF,
     FunctionValue,
@@ -236,7 +237,9 @@ def _div(a: Value, b: Value) -> object:
 
 def _less(a: Value, b: Value, op: str) -> object:
     """`a < b` (or <=, >, >=): numbers, strings, bools of one type, vectors lexicographically."""
-    if (_num(a) and _num(b)) or (isinstance(a, str) and isinstance(b, str)) \
+    if isinstance(a, str) and isinstance(b, str) and not (a.isascii() and b.isascii()):
+        return _less(utf8.encode(a), utf8.encode(b), op)  # std::string's order: by bytes, raw ones too
+    if (_num(a) and _num(b)) or (isinstance(a, str | bytes) and isinstance(b, str | bytes)) \
             or (isinstance(a, bool) and isinstance(b, bool)):
         if op == "<":
             return a < b  # type: ignore[operator]
@@ -246,10 +249,8 @@ def _less(a: Value, b: Value, op: str) -> object:
             return a > b  # type: ignore[operator]
         return a >= b  # type: ignore[operator]
     if isinstance(a, tuple) and isinstance(b, tuple):
-        if op in ("<", ">="):
-            less = _vector_less(a, b)
-        else:
-            less = _vector_less(b, a)  # a > b is b < a; a <= b is not b < a
+        forward, backward = _vector_order(a, b)
+        less = forward if op in ("<", ">=") else backward  # a > b is b < a; a <= b is not b < a
         if isinstance(less, _Undefined) or op in ("<", ">"):
             return less
         return not less
@@ -265,17 +266,43 @@ def _less(a: Value, b: Value, op: str) -> object:
     return _undefined(a, op, b)
 
 
-def _vector_less(a: tuple, b: tuple) -> object:
-    """OpenSCAD's lexicographic `a < b`; an element pair it cannot order makes it undef."""
+def _both_ways(x: Value, y: Value) -> tuple[object, object]:
+    """(`x < y`, `y < x`): for two vectors in one walk over them, else two scalar comparisons."""
+    if type(x) is tuple and type(y) is tuple:
+        return _vector_order(x, y)
+    return _less(x, y, "<"), _less(y, x, "<")
+
+
+def _vector_order(a: tuple, b: tuple) -> tuple[object, object]:
+    """OpenSCAD's lexicographic (`a < b`, `b < a`); an element pair it cannot order makes one undef.
+
+    Each way stops at the first pair that decides it: an undef there, or a pair less one way
+    (then the other way is false where the reverse comparison holds). Both ways come from one
+    (x < y, y < x) per element pair, so nested vectors cost their size, not 2 ** depth.
+    """
+    forward: object = None
+    backward: object = None
     for i, (x, y) in enumerate(zip(a, b)):
-        less = _less(x, y, "<")
-        if isinstance(less, _Undefined):
-            return _Undefined(f"{less.reason}\n\tin vector comparison at index {i}", less.logged)
-        if less:
-            return True
-        if is_true(_clean(_less(y, x, "<"))):
-            return False
-    return len(a) < len(b)
+        less, greater = _both_ways(x, y)
+        if forward is None:
+            forward = _decided(less, greater, i)
+        if backward is None:
+            backward = _decided(greater, less, i)
+        if forward is not None and backward is not None:
+            return forward, backward
+    return (len(a) < len(b) if forward is None else forward,
+            len(b) < len(a) if backward is None else backward)
+
+
+def _decided(less: object, reverse: object, i: int) -> object:
+    """What one way of a vector comparison is at an element pair: undef, True, False, or None (go on)."""
+    if isinstance(less, _Undefined):
+        return _Undefined(f"{less.reason}\n\tin vector comparison at index {i}", less.logged)
+    if less:
+        return True
+    if is_true(_clean(reverse)):
+        return False
+    return None
 
 
 def _apply(op: str, a: Value, b: Value) -> object:
