@@ -4,23 +4,9 @@ and a missing output folder stops the run before anything is evaluated."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
-
-from solidgen.cli import main as cli_main
-
-
-def _render(args: list[str], cwd: Path, monkeypatch, capsys) -> tuple[int, str]:
-    monkeypatch.chdir(cwd)
-    monkeypatch.setattr(sys, "argv", ["solidgen", "render", *args])
-    code = 0
-    try:
-        cli_main.main()
-    except SystemExit as stop:
-        code = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
-    return code, capsys.readouterr().err
 
 
 @pytest.fixture
@@ -33,21 +19,21 @@ def tree(tmp_path: Path) -> Path:
 
 
 @pytest.mark.parametrize("suffix", ["stl", "off", "echo"])
-def test_relative_output_is_from_the_current_folder(tree: Path, monkeypatch, capsys, suffix: str) -> None:
-    code, _ = _render(["-o", f"o/r.{suffix}", "sub/rel.scad"], tree, monkeypatch, capsys)
+def test_relative_output_is_from_the_current_folder(tree: Path, render_cli, suffix: str) -> None:
+    code, _ = render_cli(["-o", f"o/r.{suffix}", "sub/rel.scad"], tree)
     assert code == 0 and (tree / "o" / f"r.{suffix}").is_file() and not (tree / "sub" / "o" / f"r.{suffix}").exists()
 
 
-def test_relative_csg_is_from_the_input_files_folder(tree: Path, monkeypatch, capsys) -> None:
-    code, _ = _render(["-o", "o/r.csg", "sub/rel.scad"], tree, monkeypatch, capsys)
+def test_relative_csg_is_from_the_input_files_folder(tree: Path, render_cli) -> None:
+    code, _ = render_cli(["-o", "o/r.csg", "sub/rel.scad"], tree)
     assert code == 0 and (tree / "sub" / "o" / "r.csg").is_file() and not (tree / "o" / "r.csg").exists()
     assert (tree / "sub" / "o" / "r.csg").read_text() == "cube(size = [1, 1, 1], center = false);\n\n"
-    code, err = _render(["-o", "o2/r.csg", "sub/rel.scad"], tree, monkeypatch, capsys)
+    code, err = render_cli(["-o", "o2/r.csg", "sub/rel.scad"], tree)
     assert code == 0 and err == 'ECHO: "x"\nCan\'t open file "o2/r.csg" for export\n'
 
 
 @pytest.mark.parametrize("output", ["nodir/r.stl", "nodir/x/r.echo"])
-def test_a_missing_output_folder_stops_first(tree: Path, monkeypatch, capsys, output: str) -> None:
-    code, err = _render(["-o", output, "sub/rel.scad"], tree, monkeypatch, capsys)
+def test_a_missing_output_folder_stops_first(tree: Path, render_cli, output: str) -> None:
+    code, err = render_cli(["-o", output, "sub/rel.scad"], tree)
     folder = output.rsplit("/", 1)[0]
     assert code == 1 and err == f"\n'{folder}' is not a directory for output file {output} - Skipping\n\n"

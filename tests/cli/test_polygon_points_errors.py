@@ -4,12 +4,10 @@ goes on (recorded from the binary)."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
 
-from solidgen.cli import main as cli_main
 from solidgen.io import load
 
 MODEL = """\
@@ -26,25 +24,14 @@ ERROR: Unable to convert points[1] = [2, inf] to a vec2 of numbers in file pp.sc
 """
 
 
-def _render(args: list[str], cwd: Path, monkeypatch, capsys) -> tuple[int, str]:
-    monkeypatch.chdir(cwd)
-    monkeypatch.setattr(sys, "argv", ["solidgen", "render", *args])
-    code = 0
-    try:
-        cli_main.main()
-    except SystemExit as stop:
-        code = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
-    return code, capsys.readouterr().err
-
-
-def test_unreadable_points_are_errors_on_rendering(tmp_path: Path, monkeypatch, capsys) -> None:
+def test_unreadable_points_are_errors_on_rendering(tmp_path: Path, render_cli) -> None:
     (tmp_path / "pp.scad").write_text(MODEL)
-    code, err = _render(["-o", "pp.stl", "pp.scad"], tmp_path, monkeypatch, capsys)
+    code, err = render_cli(["-o", "pp.stl", "pp.scad"], tmp_path)
     assert code == 0 and err == ERRORS
     assert load(tmp_path / "pp.stl").volume() == pytest.approx(0.125)
 
 
-def test_the_echo_file_has_none_of_them(tmp_path: Path, monkeypatch, capsys) -> None:
+def test_the_echo_file_has_none_of_them(tmp_path: Path, render_cli) -> None:
     (tmp_path / "pp.scad").write_text(MODEL)
-    code, _ = _render(["-o", "pp.echo", "pp.scad"], tmp_path, monkeypatch, capsys)
+    code, _ = render_cli(["-o", "pp.echo", "pp.scad"], tmp_path)
     assert code == 0 and (tmp_path / "pp.echo").read_text() == ""

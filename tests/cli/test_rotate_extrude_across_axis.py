@@ -4,12 +4,10 @@ prints an ERROR while rendering, makes nothing of that object, renders the rest 
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
 
-from solidgen.cli import main as cli_main
 from solidgen.errors import GeometryErrorWarning
 from solidgen.io import load
 from solidgen.scad.evaluator import evaluate_file
@@ -20,29 +18,18 @@ ACROSS = "rotate_extrude($fn={fn}) polygon([[-1,0],[2,0],[2,1],[-1,1]]);\ncube(0
 ERROR = "ERROR: all points for rotate_extrude() must have the same X coordinate sign (range is -1.00 -> 2.00)\n"
 
 
-def _render(args: list[str], cwd: Path, monkeypatch, capsys) -> tuple[int, str]:
-    monkeypatch.chdir(cwd)
-    monkeypatch.setattr(sys, "argv", ["solidgen", "render", *args])
-    code = 0
-    try:
-        cli_main.main()
-    except SystemExit as stop:
-        code = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
-    return code, capsys.readouterr().err
-
-
 @pytest.mark.parametrize(("flags", "fn"), [([], 16), (["--hardwarnings"], 17)])
-def test_the_error_is_printed_and_the_rest_rendered(tmp_path: Path, monkeypatch, capsys, flags: list[str],
+def test_the_error_is_printed_and_the_rest_rendered(tmp_path: Path, render_cli, flags: list[str],
                                                     fn: int) -> None:
     (tmp_path / "re.scad").write_text(ACROSS.format(fn=fn))
-    code, err = _render([*flags, "-o", "re.stl", "re.scad"], tmp_path, monkeypatch, capsys)
+    code, err = render_cli([*flags, "-o", "re.stl", "re.scad"], tmp_path)
     assert code == 0 and err == ERROR
     assert load(tmp_path / "re.stl").volume() == pytest.approx(0.125)
 
 
-def test_nothing_else_is_empty(tmp_path: Path, monkeypatch, capsys) -> None:
+def test_nothing_else_is_empty(tmp_path: Path, render_cli) -> None:
     (tmp_path / "re.scad").write_text("echo(1);\n" + ACROSS.format(fn=18).splitlines()[0] + "\n")
-    code, err = _render(["-o", "re.stl", "re.scad"], tmp_path, monkeypatch, capsys)
+    code, err = render_cli(["-o", "re.stl", "re.scad"], tmp_path)
     assert code == 1 and err == "ECHO: 1\n" + ERROR + "Current top level object is empty.\n"
 
 

@@ -44,7 +44,7 @@ from solidgen.scad import ast
 from solidgen.scad import operators as ops
 from solidgen.scad.context import MISSING, LocalScope, Scope, UserFunction
 from solidgen.scad.limits import MAX_DEPTH, MAX_TAIL_CALLS
-from solidgen.scad.values import UNDEF, FunctionValue, Range
+from solidgen.scad.values import UNDEF, FunctionValue
 
 if TYPE_CHECKING:
     from solidgen.scad.compiled import Compiler
@@ -131,6 +131,8 @@ class Generator:
     # ------------------------------------------------------------------ what generated code calls
 
     def _helpers(self) -> dict[str, Any]:
+        from solidgen.scad.compiled import spread
+
         ev, compiler = self.ev, self.compiler
         undefined_type, apply_of, negate = ops.Undefined, ops.APPLY, ops.negate
 
@@ -171,14 +173,7 @@ class Generator:
             return undefined(result, pos, parent) if type(result) is undefined_type else result
 
         def each(out: list, inner: list, pos: ast.Pos) -> None:
-            for value in inner:
-                kind = type(value)
-                if kind is tuple:
-                    out.extend(value)
-                elif kind is str or kind is Range:
-                    out.extend(ev.iterate(value, pos))
-                else:
-                    out.append(value)
+            spread(ev, out, inner, pos)
 
         def hidden(parent: Scope, name: str) -> bool:
             """Whether a variable `name` of the defining scopes holds a function (it hides the function)."""

@@ -166,6 +166,18 @@ def index_value(value: Value, i: Value) -> Value:
     return (value.start, value.step, value.end)[n] if 0 <= n < 3 else UNDEF
 
 
+def spread(ev: Expressions, out: list, inner: list, pos: ast.Pos) -> None:
+    """Append what `each` makes of the values in `inner`: a vector's, string's or range's elements, else the value."""
+    for value in inner:
+        kind = type(value)
+        if kind is tuple:
+            out.extend(value)
+        elif kind is str or kind is Range:
+            out.extend(ev.iterate(value, pos))
+        else:
+            out.append(value)
+
+
 _MEMBERS = {"x": 0, "y": 1, "z": 2}
 
 
@@ -480,14 +492,7 @@ class Compiler:
             def each(scope: Scope, out: list) -> None:
                 inner: list[Value] = []
                 body(scope, inner)
-                for value in inner:
-                    kind = type(value)
-                    if kind is tuple:
-                        out.extend(value)
-                    elif kind is str or kind is Range:
-                        out.extend(ev.iterate(value, pos))
-                    else:
-                        out.append(value)
+                spread(ev, out, inner, pos)
             return each
         return self._c_for(item)
 
