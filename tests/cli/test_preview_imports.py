@@ -19,13 +19,18 @@ from PIL import Image
 # and mesh libraries (manifold3d, trimesh, shapely, scipy: analytic primitives are cast without a mesh),
 # the JIT (numba: the analytic kernels are numpy), Pillow (the PNG is written by solidgen itself)
 NOT_FOR_A_PREVIEW = ("typer", "click", "rich", "pydantic", "lark", "manifold3d", "trimesh", "shapely", "scipy",
-                     "numba", "PIL")
+                     "numba", "PIL",
+                     # and standard modules of a few ms of start-up each: the bands' threads are plain threads
+                     # (concurrent.futures loads logging), the atomic write names its own temp file, node keys
+                     # use hashlib's blake2b without hashlib (which loads OpenSSL), and the parse cache's
+                     # digests, -p's JSON and a .py model's traceback load only where they are used
+                     "concurrent.futures", "logging", "tempfile", "hashlib", "json", "traceback", "runpy")
 
 
 def _preview_process(model: Path, out: Path) -> list[str]:
     """Run the `solidgen` entry point on a plain preview command line; the heavy modules it loaded."""
     code = ("import sys\nfrom solidgen.cli.entry import main\n"
-            f"sys.argv = ['solidgen', 'render', {str(model)!r}, '--preview', '--imgsize', '80,60', "
+            f"sys.argv = ['solidgen', 'render', {str(model)!r}, '--preview', '--imgsize', '640,480', "
             f"'-o', {str(out)!r}]\n"
             "main()\n"
             f"print(sorted(m for m in {NOT_FOR_A_PREVIEW!r} if m in sys.modules))\n")
@@ -42,6 +47,6 @@ def test_scad_preview_loads_no_heavy_module(tmp_path: Path) -> None:
     out = tmp_path / "part.png"
     assert _preview_process(model, out) == []
     picture = np.asarray(Image.open(out).convert("RGB")).astype(int)
-    assert picture.shape == (60, 80, 3)
+    assert picture.shape == (480, 640, 3)  # cast in bands side by side where there are cores for them
     background = picture[0, 0]
     assert (np.abs(picture - background).sum(axis=2) > 30).mean() > 0.1  # the model shows

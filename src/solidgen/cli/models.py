@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import ast
-import runpy
-import traceback
 from pathlib import Path
 
 from solidgen.errors import SolidgenError
@@ -43,6 +41,8 @@ def parse_defines(defines: list[str]) -> Defines:
 
 def _user_traceback(err: BaseException, script: Path) -> str:
     """The traceback from the script's first frame on (solidgen's frames left out)."""
+    import traceback
+
     frames = traceback.extract_tb(err.__traceback__)
     start = next((i for i, f in enumerate(frames) if Path(f.filename).resolve() == script.resolve()), 0)
     lines = traceback.format_list(frames[start:])
@@ -51,6 +51,8 @@ def _user_traceback(err: BaseException, script: Path) -> str:
 
 def _script_line(err: BaseException, script: Path) -> str | None:
     """`file:line` of the script's innermost frame in the traceback, if the script is in it."""
+    import traceback
+
     frames = [f for f in traceback.extract_tb(err.__traceback__)
               if Path(f.filename).resolve() == script.resolve()]
     return f"{script}:{frames[-1].lineno}" if frames else None
@@ -58,6 +60,8 @@ def _script_line(err: BaseException, script: Path) -> str | None:
 
 def run_script(path: Path, params: dict[str, object]):
     """Run a .py model and return its model: the `model` it sets, or what it passed to show()."""
+    import runpy
+
     from solidgen import api
     from solidgen.csg.nodes import Node
 
@@ -118,6 +122,7 @@ def run_scad(path: Path, params: dict[str, object], *, preview: bool = False,
     import sys
 
     from solidgen.cli.scad_options import OpenScadFlags, run
+    from solidgen.scad.utf8 import write_raw_bytes
 
     if isinstance(params, Defines):
         outcome = run(path, OpenScadFlags(defines=params.texts), preview=preview, values=values)
@@ -132,6 +137,7 @@ def run_scad(path: Path, params: dict[str, object], *, preview: bool = False,
 
         stop = ScadStopped.from_lines(lines)
         lines = lines[:stop.printed]
+    write_raw_bytes(sys.stderr)  # the source's invalid UTF-8 bytes printed as they are, as openscad does
     for line in lines:
         print(line, file=sys.stderr)
     if outcome.stopped is not None:

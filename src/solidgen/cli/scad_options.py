@@ -18,7 +18,6 @@ against that binary:
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
@@ -184,7 +183,7 @@ def _openscad_log(evaluator: object, loader: object, tree: object, flags: OpenSc
     the arguments of user modules (those of functions and builtins stay, as in openscad).
     """
     from solidgen.scad.expressions import MAX_TRACE
-    from solidgen.scad.messages import MessageLog
+    from solidgen.scad.messages import MessageLog, unrepeated
     from solidgen.scad.modules import BUILTIN_MODULES
 
     places: set | None = None
@@ -207,8 +206,9 @@ def _openscad_log(evaluator: object, loader: object, tree: object, flags: OpenSc
             super().append(line)
             if flags.hardwarnings and line.startswith("WARNING:"):
                 calls = evaluator.calls[-MAX_TRACE:]  # type: ignore[attr-defined]
-                raise HardWarningStop([f"TRACE: called by '{name}'{evaluator.where(pos)}"  # type: ignore[attr-defined]
-                                       for name, pos in reversed(calls)])
+                where = evaluator.where  # type: ignore[attr-defined]
+                raise HardWarningStop(unrepeated([f"TRACE: called by '{name}'{where(pos)}"
+                                                  for name, pos in reversed(calls)]))
 
     return OpenScadLog()
 
@@ -233,6 +233,8 @@ def read_parameter_set(param_file: Path, param_set: str) -> dict[str, str]:
     """
     if not param_file.is_file():
         raise SolidgenError(f"-p {param_file}: no such parameter file")
+    import json
+
     try:
         data = json.loads(param_file.read_text(encoding="utf-8"))
     except (ValueError, UnicodeDecodeError) as err:
@@ -254,6 +256,8 @@ def _json_text(value: object) -> str:
         return "true" if value else "false"
     if isinstance(value, str):
         return value
+    import json
+
     return json.dumps(value)
 
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
@@ -40,7 +39,7 @@ def atomic_open(path: str | os.PathLike, mode: str = "wb", *, durable: bool = Tr
     folder = target.parent
     if not folder.is_dir():
         raise InvalidArgument(f"cannot write {target}: folder {folder} does not exist")
-    fd, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    fd, temp = _temp_file(target)
     done = False
     try:
         text = {} if "b" in mode else {"encoding": "utf-8", "newline": ""}
@@ -65,6 +64,19 @@ def atomic_write(path: str | os.PathLike, data: bytes | str, *, durable: bool = 
     payload = data.encode("utf-8") if isinstance(data, str) else data
     with atomic_open(path, "wb", durable=durable) as handle:
         handle.write(payload)
+
+
+def _temp_file(target: Path) -> tuple[int, str]:
+    """A new file beside `target`, open for writing, private until renamed (tempfile.mkstemp's
+    O_EXCL with a random name, without tempfile's import, a noticeable part of a preview's start-up)."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
+    for _ in range(100):
+        temp = os.path.join(target.parent, f".{target.name}.{os.urandom(6).hex()}.tmp")
+        try:
+            return os.open(temp, flags, 0o600), temp
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no unused temporary name beside {target}")
 
 
 def _mode_for(target: Path) -> int:

@@ -16,6 +16,7 @@ MATRIX token, whose nodes fast_literals builds straight from the text.
 
 from __future__ import annotations
 
+import functools
 import re
 from typing import Any
 
@@ -44,11 +45,13 @@ _KEYWORDS = frozenset(
 
 # one alternative per token kind, the frequent ones first; where two could
 # match, the order is lark's: number vectors before "[", numbers before "."
-# and words, include/use directives before words
+# and words, include/use directives before words. A MATRIX (a vector of
+# NUMVECs) is tried where this gives "[", with its own expression (`_matrix`):
+# compiled into this one it more than doubled the compile, which every run
+# that parses a file pays, while only files with `[[` need it.
 _TOKEN = re.compile(
     _SKIP + "(?:"
-    rf"(?P<MATRIX>{MATRIX})"
-    rf"|(?P<NUMVEC>{NUMVEC})"
+    rf"(?P<NUMVEC>{NUMVEC})"
     rf"|(?P<NUMBER>{NUMBER})"
     r"|(?P<OP>==|!=|<=|>=|\|\||&&|[-+*%^!#?:.,;=<>()\[\]{}]|/(?!\*))"
     r"|(?P<INCLUDE>include[ \t\r\n]*<[^\t\r\n>]*>)"
@@ -62,8 +65,14 @@ _TOKEN = re.compile(
 _GROUP = _TOKEN.groupindex
 _G_INCLUDE, _G_USE, _G_BAD = _GROUP["INCLUDE"], _GROUP["USE"], _GROUP["BAD"]
 _G_NUMVEC, _G_NUMBER, _G_WORD = _GROUP["NUMVEC"], _GROUP["NUMBER"], _GROUP["WORD"]
-_G_MATRIX = _GROUP["MATRIX"]
 _G_STRING, _G_OP, _G_END = _GROUP["STRING"], _GROUP["OP"], _GROUP["END"]
+_WS_CHARS = frozenset(" \t\r\n\u00a0\udca0")  # what WS matches
+
+
+@functools.cache
+def _matrix() -> re.Pattern[str]:
+    """MATRIX, compiled on the first "[" that may start one."""
+    return re.compile(MATRIX)
 
 # tokens an expression can start with (FIRST(expr) in grammar.lark)
 _EXPR_START = frozenset({"ID", "NUMBER", "STRING", "NUMVEC", "MATRIX", "true", "false", "undef",
@@ -102,6 +111,15 @@ def tokenize(source: str) -> tuple[list[str], list[str], list[int]]:
         group = m.lastindex
         text = m.group(group)
         if group == _G_OP:
+            if text == "[" and _may_start_matrix(source, m.end(group)):
+                start = m.start(group)
+                vector = _matrix().match(source, start)
+                if vector is not None:  # the token the one expression with MATRIX first gives here
+                    add_kind("MATRIX")
+                    add_text(vector.group())
+                    add_start(start)
+                    match = _TOKEN.scanner(source, vector.end()).match
+                    continue
             add_kind(text)
         elif group == _G_WORD:
             add_kind(text if text in keywords else "ID")
@@ -109,8 +127,6 @@ def tokenize(source: str) -> tuple[list[str], list[str], list[int]]:
             add_kind("NUMBER")
         elif group == _G_NUMVEC:
             add_kind("NUMVEC")
-        elif group == _G_MATRIX:
-            add_kind("MATRIX")
         elif group == _G_STRING:
             add_kind("STRING")
         elif group == _G_END:
@@ -126,6 +142,14 @@ def tokenize(source: str) -> tuple[list[str], list[str], list[int]]:
             raise NotHandled("unterminated directive or comment")
         add_text(text)
         add_start(m.start(group))
+
+
+def _may_start_matrix(source: str, after: int) -> bool:
+    """Whether the next character past whitespace at `after` (just past a "[") is "[" too."""
+    end = len(source)
+    while after < end and source[after] in _WS_CHARS:
+        after += 1
+    return after < end and source[after] == "["
 
 
 def parse(source: str, filename: str) -> ast.File:

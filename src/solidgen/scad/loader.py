@@ -13,14 +13,9 @@ unwritable) falls back to parsing, silently: the cache only ever saves time.
 
 from __future__ import annotations
 
-import copyreg
 import dataclasses
 import functools
-import gc
-import hashlib
-import io
 import os
-import pickle
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -102,6 +97,8 @@ _PARSER_SOURCES = ("ast.py", "build.py", "fast_literals.py", "fast_parser.py", "
 @functools.cache
 def parser_fingerprint() -> str:
     """A digest of what decides the shape of a parsed tree: solidgen's version, Python's, the parser's sources."""
+    import hashlib
+
     import solidgen
 
     digest = hashlib.blake2b(digest_size=16)
@@ -125,6 +122,8 @@ def parse_file(path: Path) -> ast.File:
     folder = cache_dir()
     if folder is None:
         return parse(read_source(path), filename=str(path))
+    import hashlib
+
     stat = os.stat(path)
     data = path.read_bytes()
     key = "\0".join((parser_fingerprint(), str(path), os.path.abspath(path), str(len(data)),
@@ -142,6 +141,9 @@ def parse_file(path: Path) -> ast.File:
 
 def _read_entry(entry: Path, key: bytes) -> ast.File | None:
     """The cached tree, or None when the entry is missing, stale or unreadable in any way."""
+    import gc
+    import io
+
     try:
         data = entry.read_bytes()
         header = len(_MAGIC) + 4
@@ -153,7 +155,7 @@ def _read_entry(entry: Path, key: bytes) -> ast.File | None:
         collecting = gc.isenabled()
         gc.disable()  # an acyclic tree of ~10^5 nodes: the collector would only slow loading
         try:
-            tree = _AstUnpickler(io.BytesIO(memoryview(data)[header + size:])).load()
+            tree = _ast_pickling()[1](io.BytesIO(memoryview(data)[header + size:])).load()
         finally:
             if collecting:
                 gc.enable()
@@ -167,6 +169,9 @@ _unwritable: set[Path] = set()
 
 def _write_entry(entry: Path, key: bytes, tree: ast.File) -> None:
     """Store `tree` atomically; a folder that cannot be written is skipped for the rest of the process."""
+    import io
+    import pickle
+
     from solidgen.io.atomic import atomic_write
 
     folder = entry.parent
@@ -178,7 +183,7 @@ def _write_entry(entry: Path, key: bytes, tree: ast.File) -> None:
             raise PermissionError(folder)
         buffer = io.BytesIO()
         buffer.write(_MAGIC + len(key).to_bytes(4, "little") + key)
-        _AstPickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(tree)
+        _ast_pickling()[0](buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(tree)
         atomic_write(entry, buffer.getvalue())
     except (OSError, RecursionError, pickle.PicklingError, ValueError):
         if not folder.is_dir() or not os.access(folder, os.W_OK):
@@ -193,16 +198,18 @@ def _write_entry(entry: Path, key: bytes, tree: ast.File) -> None:
 # Measured on BOSL2's 56 files (parsing them takes 0.6 s): 0.12 s to unpickle
 # with makers, 0.21 s with one generic maker looping over the slots, 0.37 s
 # with the dataclasses' default, 0.38 s for marshal of nested tuples rebuilt
-# into nodes.
+# into nodes.  They are generated on the cache's first use, not at import
+# (~8 ms that a file without include or use would pay for nothing).
 
-_NODE_CLASSES = [c for c in vars(ast).values() if isinstance(c, type) and dataclasses.is_dataclass(c)]
 _MAKERS: dict[str, object] = {}
-_REDUCERS: dict[type, object] = {}
 
 
-def _define_node_functions() -> None:
+def _define_node_functions() -> dict[type, object]:
+    """Generate every AST node class's maker (also a global of this module, where pickle finds it by
+    name) and reducer; returns the reducers by class."""
+    reducers: dict[type, object] = {}
     namespace: dict[str, object] = {"__name__": __name__, "_new": object.__new__}
-    for cls in _NODE_CLASSES:
+    for cls in [c for c in vars(ast).values() if isinstance(c, type) and dataclasses.is_dataclass(c)]:
         name = cls.__name__
         names = [f.name for f in dataclasses.fields(cls)]
         namespace[name] = cls
@@ -217,20 +224,27 @@ def _define_node_functions() -> None:
         maker.__qualname__ = maker.__name__
         globals()[maker.__name__] = maker
         _MAKERS[maker.__name__] = maker
-        _REDUCERS[cls] = namespace[f"_reduce_{name}"]
+        reducers[cls] = namespace[f"_reduce_{name}"]
+    return reducers
 
 
-_define_node_functions()
+@functools.cache
+def _ast_pickling() -> tuple[type, type]:
+    """(pickler, unpickler) classes of cached trees, made once, on the disk cache's first use."""
+    import copyreg
+    import pickle
 
+    reducers = _define_node_functions()
 
-class _AstPickler(pickle.Pickler):
-    dispatch_table: ClassVar[dict] = {**copyreg.dispatch_table, **_REDUCERS}
+    class AstPickler(pickle.Pickler):
+        dispatch_table: ClassVar[dict] = {**copyreg.dispatch_table, **reducers}
 
+    class AstUnpickler(pickle.Unpickler):
+        """Loads only AST nodes (through their makers) and plain data: an entry cannot name other code."""
 
-class _AstUnpickler(pickle.Unpickler):
-    """Loads only AST nodes (through their makers) and plain data: an entry cannot name other code."""
+        def find_class(self, module: str, name: str) -> object:
+            if module == __name__ and name in _MAKERS:
+                return _MAKERS[name]
+            raise pickle.UnpicklingError(f"{module}.{name} is not part of a cached AST")
 
-    def find_class(self, module: str, name: str) -> object:
-        if module == __name__ and name in _MAKERS:
-            return _MAKERS[name]
-        raise pickle.UnpicklingError(f"{module}.{name} is not part of a cached AST")
+    return AstPickler, AstUnpickler

@@ -134,15 +134,40 @@ def preview(obj: Any, *, width: int = 1024, height: int = 768, camera: Camera | 
     if bands == 1:
         image = _cast(scene, rays, bg, numba)
     else:  # numpy lets go of the GIL in its loops: bands of rows cast side by side on the cores
-        from concurrent.futures import ThreadPoolExecutor
-
         cuts = np.linspace(0, rays.height, bands + 1).round().astype(int)
-        with ThreadPoolExecutor(bands) as pool:
-            parts = pool.map(lambda k: _cast(scene, rays.band(cuts[k], cuts[k + 1]), bg, numba), range(bands))
-            image = np.concatenate(list(parts))
+        image = np.concatenate(_side_by_side([lambda k=k: _cast(scene, rays.band(cuts[k], cuts[k + 1]), bg, numba)
+                                              for k in range(bands)]))
     image = _downsample(image, antialias)
     image *= 255
     return np.round(image, out=image).astype(np.uint8)
+
+
+def _side_by_side(jobs: list) -> list:
+    """The jobs' results, the first run on this thread and the others on threads of their own; the
+    first exception raised is raised here. (Plain threads: concurrent.futures would load logging,
+    a tenth of a small preview's import time.)"""
+    import threading
+
+    results: list = [None] * len(jobs)
+    errors: list[Exception] = []
+
+    def run(k: int) -> None:
+        try:
+            results[k] = jobs[k]()
+        except Exception as err:  # handed to the calling thread
+            errors.append(err)
+
+    threads = [threading.Thread(target=run, args=(k,), daemon=True) for k in range(1, len(jobs))]
+    for thread in threads:
+        thread.start()
+    try:
+        results[0] = jobs[0]()
+    finally:
+        for thread in threads:
+            thread.join()
+    if errors:
+        raise errors[0]
+    return results
 
 
 BAND_PIXELS = 100_000  # fewer pixels than this per band are not worth a thread

@@ -27,6 +27,9 @@ from solidgen.render.shading import (
 HIGHLIGHT = (255 / 255, 81 / 255, 81 / 255)
 BACKGROUND_OBJECT = (180 / 255, 180 / 255, 180 / 255)
 MODIFIER_ALPHA = 128 / 255
+# The colour of a cut (a subtracted leaf's surface, where it has no colour of its own): the "back"
+# colour of OpenSCAD's default scheme, Cornfield (#9dcb51), which its preview gives those surfaces.
+CUT_FACE = (157 / 255, 203 / 255, 81 / 255)
 
 
 def lit(rays: Rays, pixels: np.ndarray, normals: np.ndarray, base: np.ndarray, *, numba: bool = True
@@ -48,10 +51,12 @@ def lit(rays: Rays, pixels: np.ndarray, normals: np.ndarray, base: np.ndarray, *
 
 
 def base_colors(scene: Scene, hits: Hits, seen: np.ndarray) -> np.ndarray:
-    """(n, 3) colour of each seen pixel's leaf (its own face colours for coloured meshes)."""
+    """(n, 3) colour of each seen pixel's leaf (its own face colours for coloured meshes); an uncoloured
+    leaf's colour is the face colour, or CUT_FACE where its surface is a cut (OpenSCAD's preview colours)."""
     leaf = hits.leaf.reshape(-1)[seen]
     face = hits.face.reshape(-1)[seen]
-    table = np.array([lf.color[:3] if lf.color is not None else colors.FACE for lf in scene.leaves])
+    table = np.array([lf.color[:3] if lf.color is not None else CUT_FACE if lf.cut else colors.FACE
+                      for lf in scene.leaves])
     base = table[leaf]
     for i, lf in enumerate(scene.leaves):
         if lf.face_colors is not None:

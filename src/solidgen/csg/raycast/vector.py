@@ -244,7 +244,7 @@ def convex_rows(kind, params, planes, plane_count, a_eye, a_right, a_up, a_back,
         part = slice(start, start + CHUNK)
         hit, t0, t1, f0, f1 = frames.intervals(who[part], sx[col[part]], sy[rows[part]])
         keep = np.flatnonzero(hit)
-        parts.append(((rows[part][keep] * width + col[part][keep]), who[part][keep], t0[keep], t1[keep], f0[keep],
+        parts.append(((rows[part] * width + col[part])[keep], who[part][keep], t0[keep], t1[keep], f0[keep],
                       f1[keep]))
     if not parts:
         empty = np.zeros(0, np.int64)
@@ -286,6 +286,7 @@ class LeafFrames:
             self.box_lo = [np.ascontiguousarray(-planes[:, a, 3]) for a in range(3)]
             self.box_hi = [np.ascontiguousarray(planes[:, a + 3, 3]) for a in range(3)]
         self.frames = (a_eye, a_right, a_up, a_back)
+        self.columns = [np.ascontiguousarray(params[:, i]) for i in range(params.shape[1])]
         # Columns kept contiguous: a 1D gather is much faster than a 2D one.
         self.eye, self.right, self.up, self.back = (
             [np.ascontiguousarray(frame[:, axis]) for axis in range(3)] for frame in (a_eye, a_right, a_up, a_back))
@@ -309,34 +310,31 @@ class LeafFrames:
             ox, oy, oz = ex + distance * ax, ey + distance * ay, ez + distance * az
             dx, dy, dz = -back[0][who], -back[1][who], -back[2][who]
         n = len(who)
+        code = self.code[who]
+        if n > 0 and code.min() == code.max():  # one kind: no split, no copies
+            return self._kind(int(code[0]), who, (ox, oy, oz, dx, dy, dz), one)
         hit = np.zeros(n, bool)
         t0, t1 = np.zeros(n), np.zeros(n)
         f0, f1 = np.zeros(n, np.int64), np.zeros(n, np.int64)
-        code = self.code[who]
-        single = n > 0 and code.min() == code.max()
         for value in (POLY, SPHERE, FRUSTUM, BOX):
-            if single:
-                if code[0] != value:
-                    continue
-                m = slice(None)  # one kind: no split, no copies
-            else:
-                m = np.flatnonzero(code == value)
-                if len(m) == 0:
-                    continue
-            lf = who[m]
+            m = np.flatnonzero(code == value)
+            if len(m) == 0:
+                continue
             ray = (ox[m], oy[m], oz[m], dx[m], dy[m], dz[m])
-            if value == POLY:
-                got = _poly(*ray, self.planes, self.plane_count, lf)
-            elif value == SPHERE:
-                got = _sphere(*ray, self.params[lf, 0])
-            elif value == BOX:
-                ends = [column[0] if one else column[lf] for column in (*self.box_lo, *self.box_hi)]
-                got = _box(*ray, ends[:3], ends[3:])
-            else:
-                p = self.params
-                got = _frustum(*ray, p[lf, 0], p[lf, 1], p[lf, 2], p[lf, 3])
-            hit[m], t0[m], t1[m], f0[m], f1[m] = got
+            hit[m], t0[m], t1[m], f0[m], f1[m] = self._kind(value, who[m], ray, one)
         return hit, t0, t1, f0, f1
+
+    def _kind(self, value: int, lf: np.ndarray, ray: tuple, one: bool):
+        """(hit, t0, t1, f0, f1) of rays (local origins and directions) through leaves `lf`, all of kind `value`."""
+        if value == POLY:
+            return _poly(*ray, self.planes, self.plane_count, lf)
+        params = self.columns
+        if value == SPHERE:
+            return _sphere(*ray, params[0][lf])
+        if value == BOX:
+            ends = [column[0] if one else column[lf] for column in (*self.box_lo, *self.box_hi)]
+            return _box(*ray, ends[:3], ends[3:])
+        return _frustum(*ray, params[0][lf], params[1][lf], params[2][lf], params[3][lf])
 
 
 def sweep(key, t0, t1, s0, s1, owner, parent, is_first, op_code, op_arity, eps):
