@@ -159,8 +159,10 @@ def test_which_bodies_are_generated(monkeypatch: pytest.MonkeyPatch) -> None:
     # a function literal would capture a scope of the locals: left to the closures
     assert not _definition_generated("function f(x) = function(y) x + y;\necho(f(3)(1));", "f", monkeypatch)
     assert not _definition_generated("function f($x) = $x;\necho(f(3));", "f", monkeypatch)
-    assert not _definition_generated("function f(x, n = 0) = x > 0 ? f(x - 1) : n;\necho(f(3));", "f",
+    assert not _definition_generated("function f(x, n = 0) = x > 0 ? f(x = x - 1) : n;\necho(f(3));", "f",
                                      monkeypatch)
+    # a tail call may leave out parameters with defaults: the loop gives them their defaults
+    assert _definition_generated("function f(x, n = 0) = x > 0 ? f(x - 1) : n;\necho(f(3));", "f", monkeypatch)
 
 
 # ---------------------------------------------------------------- random bodies, both ways
@@ -195,6 +197,7 @@ def _bodies(calls: tuple[str, ...]) -> st.SearchStrategy[str]:
             st.tuples(inner, inner).map(lambda t: f"[for (j = 0; j < 2; j = j + 1) {t[0]}, {t[1]}]"),
             st.tuples(inner, inner).map(lambda t: f"(echo(a, {t[0]}) {t[1]})"),
             st.tuples(inner, inner).map(lambda t: f"(assert({t[0]} != 7) {t[1]})"),
+            st.tuples(inner, inner, inner).map(lambda t: f"(assert({t[0]}, {t[1]}) {t[2]})"),
             st.tuples(inner).map(lambda t: f"is_undef(a) ? {t[0]} : a"),
         ]
         if calls:
@@ -208,18 +211,22 @@ def _bodies(calls: tuple[str, ...]) -> st.SearchStrategy[str]:
 
 @st.composite
 def programs(draw) -> str:
-    """Three functions (h calls nothing, g may call h, f may call both) and a tail-recursive one."""
+    """Three functions (h calls nothing, g may call h, f may call both), a tail-recursive one whose
+    tail call leaves a parameter to its default, and one whose defaults are not constants."""
     h = draw(_bodies(()))
     g = draw(_bodies(("h",)))
     f = draw(_bodies(("g", "h")))
     step = draw(_bodies(("g", "h")))
+    d = draw(_bodies(("g", "h")))
     calls = draw(st.lists(st.sampled_from(("1, 2", "[1, 2], \"x\"", "-1, undef", "\"abc\", 0", "[0:2], [3]", "1")),
                           min_size=2, max_size=4))
-    echoes = "\n".join(f"echo(f({args}), g({args}), r(3, [{args}]));" for args in calls)
+    echoes = "\n".join(f"echo(f({args}), g({args}), r(3, [{args}]), d({args}), d(c = 1, a = [{args}]));"
+                       for args in calls)
     # the same body once more as a list comprehension at the top level (generated as an expression)
     top = f"echo([for (a = [1, [2], \"c\", undef]) let (b = a) {f}]);"
     return (f'v = [1, 2, 3]; s = "ab";\nfunction h(a, b) = {h};\nfunction g(a, b = 2) = {g};\n'
-            f"function f(a, b) = {f};\nfunction r(n, a) = n <= 0 ? a : r(n - 1, {step});\n{echoes}\n{top}\n")
+            f"function f(a, b) = {f};\nfunction r(n, a, k = $fn) = n <= 0 ? [a, k] : r(n - 1, {step});\n"
+            f"function d(a, b = v, c = len(s) + $fn) = [c, {d}];\n{echoes}\n{top}\n")
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -36,6 +36,11 @@ def number(x: float) -> str:
     dump writes polygon and polyhedron points and multmatrix this way.
     """
     x = float(x)
+    if x.is_integer() and -1e6 < x < 1e6:  # at most six digits: exactly as written (-0 as 0)
+        return str(int(x))
+    shortest = repr(x)  # six significant digits or fewer, positional: already its own rounding
+    if "e" not in shortest and "n" not in shortest and len(shortest.lstrip("-0.").replace(".", "")) <= 6:
+        return shortest
     if math.isnan(x):
         return "nan"
     if math.isinf(x):
@@ -112,8 +117,8 @@ def _args(node: N.Node, folder: str | None = None) -> str:
         return (f"points = {fmt_value(node.points)}, faces = {fmt_value(node.faces)}, "
                 f"convexity = {node.convexity}")
     if isinstance(node, N.Polygon):
-        return (f"points = {fmt_value(node.points)}, paths = {fmt_value(node.paths)}, "
-                f"convexity = {node.convexity}")
+        paths = node.written or fmt_value(node.paths)  # a .scad call's paths as written, as OpenSCAD
+        return f"points = {fmt_value(node.points)}, paths = {paths}, convexity = {node.convexity}"
     if isinstance(node, N.MultMatrix):
         return fmt_value(node.matrix)
     if isinstance(node, N.Color):

@@ -2,10 +2,13 @@
 
 The closures of solidgen.scad.compiled still pay a Python call per ast node and
 a dict lookup through a chain of scopes per variable. For a function called
-often (GENERATE_AFTER calls of its definition), this module writes one Python
-function instead, in which
+often (GENERATE_AFTER calls of its definition, or the first where its body holds a
+loop: that call may be the long one), this module writes one Python function
+instead, in which
 
 - parameters, let() bindings and comprehension loop variables are Python locals;
+  a parameter a call leaves out gets its default (evaluated in the definition's
+  scope, as Compiler.bind_values does) at the top of the function's loop;
   a variable of the defining scopes is read from the definition's scope dict
   (the closures' lookup, and its warning, where it is not there);
 - operators are inlined behind a type guard, with the operators module's general
@@ -13,23 +16,26 @@ function instead, in which
   first, as OpenSCAD 2021.01 does;
 - a call by name is resolved as the closures resolve it (a variable holding a
   function hides the function, then the user function, then the builtin), once
-  per call site and definition scope, and a user function whose code is generated,
-  called with exactly its parameter count, is called directly; the recursion depth
+  per call site and definition scope, and a user function whose code is generated is
+  called directly where no argument would warn (no more positional arguments than
+  parameters; named ones, passed as Python keywords, each naming a parameter after
+  the positional ones, none twice, none `$`); the recursion depth
   travels as an argument; the call stack `ev.calls` for TRACE lines is kept as the
   closures keep it;
 - a call in tail position of the function's own name loops (OpenSCAD's tail call
-  elimination by name).
+  elimination by name);
+- assert()'s condition is code too; its failure (message, ERROR) is the closures'.
 
 A list comprehension evaluated at statement level (a file's or module's scope: an
 assignment, an argument) is generated the same way on its first evaluation, as a
 function of that scope: it runs once there, over perhaps 10^6 elements.
 
-Anything else (`$` variables, echo/assert arguments, C-style for, named user-call
-arguments, ...) runs the existing closure of the node in a LocalScope made of the
+Anything else (`$` variables, echo arguments, C-style for, calls whose arguments
+warn, ...) runs the existing closure of the node in a LocalScope made of the
 locals visible there, whose caller is the scope the function was called from: the
 same lookups, lexical and dynamic, as the closures' chain of frames. A body that
 holds a function literal (which would capture such a scope), `$` parameters, a
-let() that warns, or a tail call that does not bind positionally is not generated.
+let() that warns, or a tail call with named or too many arguments is not generated.
 """
 
 from __future__ import annotations
@@ -89,7 +95,8 @@ class Generator:
         entry = self.templates.get(key)
         if entry is None:
             count = self.counts.get(key, (definition, 0))[1] + 1
-            if count < GENERATE_AFTER:
+            # a body with a loop is generated on its first call: that call may be the long one
+            if count < GENERATE_AFTER and not (count == 1 and _loops(definition.body)):
                 self.counts[key] = (definition, count)
                 return None
             entry = self.templates[key] = (definition, self._template(definition))
@@ -151,6 +158,14 @@ class Generator:
             finally:
                 ev.depth = saved
 
+        def default_in(closure: Callable, parent: Scope, depth: int) -> Any:
+            """A parameter's default: its closure in the definition's scope, at the call's depth."""
+            saved, ev.depth = ev.depth, depth
+            try:
+                return closure(parent)
+            finally:
+                ev.depth = saved
+
         def echo_in(args: tuple, parent: Scope, variables: dict, dyn: Scope, depth: int) -> None:
             saved, ev.depth = ev.depth, depth
             try:
@@ -189,7 +204,7 @@ class Generator:
             """What call site `k` calls from `parent`: _BUILTIN where it was written for the builtin and
             no user function has the name, else the generated function (or _FALLBACK: the closures);
             kept in `targets` unless the user function found may be generated later."""
-            name, count, builtin = site
+            name, count, builtin, named = site
             s: Scope | None = parent.home
             fn = None
             while s is not None and fn is None:
@@ -203,7 +218,9 @@ class Generator:
                     target = self.instance(fn)
                     if target is None and fn.generated is MISSING:
                         return _FALLBACK  # not called often enough yet: ask again next time
-                if target is None or target.count != count:
+                # positional arguments first; a named one must name a parameter after them
+                if target is None or count > target.count or any(
+                        target.index.get(n, -1) < count for n in named):
                     target = _FALLBACK
                 else:
                     library = compiler.library_of(fn)
@@ -212,10 +229,10 @@ class Generator:
             targets[k] = target
             return target
 
-        def recursion(target: Callable) -> None:
+        def recursion(target: Callable, pos: ast.Pos) -> None:  # pos: the call's, as OpenSCAD names it
             definition = target.definition
             ev.depth = 0
-            raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.body.pos)
+            raise ev.error(f"Recursion detected calling function '{definition.name}'", pos)
 
         def tail_limit(definition: ast.FunctionDef) -> None:
             raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.pos)
@@ -224,25 +241,36 @@ class Generator:
         from solidgen.scad.functions import LazyArgs
         bound = LazyArgs.bound
         return {
-            "_fb": run_in, "_fbe": emit_in, "_echo": echo_in, "_bin": binary, "_neg": minus, "_each": each,
-            "_hidden": hidden, "_resolve": resolve, "_recursion": recursion, "_tail_limit": tail_limit,
-            "_truth": ops.is_true, "_eq": ops.equals, "_index": index_value, "_member": member_value,
+            "_fb": run_in, "_fbe": emit_in, "_dflt": default_in, "_echo": echo_in, "_bin": binary, "_neg": minus,
+            "_each": each, "_hidden": hidden, "_resolve": resolve, "_recursion": recursion, "_tail_limit": tail_limit,
+            "_truth": ops.is_true, "_fmod": ops.fmod, "_eq": ops.equals, "_index": index_value,
+            "_member": member_value,
             "_iterate": ev.iterate, "_lazy": lambda thunks: bound(thunks, None), "_calls": ev.calls,
             "_VN": ev.variable_names, "_UNDEF": UNDEF, "_M": MISSING, "_MAXD": MAX_DEPTH,
             "_MAXT": MAX_TAIL_CALLS, "_BUILTIN": _BUILTIN, "_FALLBACK": _FALLBACK, "_float": float,
         }
 
 
-def _uses_literal(e: Any) -> bool:
-    """Whether a function literal occurs anywhere in `e`."""
-    if isinstance(e, ast.FunctionLiteral):
+def _occurs(kinds: tuple[type, ...], e: Any) -> bool:
+    """Whether a node of one of `kinds` occurs anywhere in `e`."""
+    if isinstance(e, kinds):
         return True
     if isinstance(e, tuple):
-        return any(_uses_literal(x) for x in e)
+        return any(_occurs(kinds, x) for x in e)
     slots = getattr(type(e), "__slots__", None)
     if slots is None or not hasattr(e, "pos"):
         return False
-    return any(_uses_literal(getattr(e, name)) for name in slots if name != "pos")
+    return any(_occurs(kinds, getattr(e, name)) for name in slots if name != "pos")
+
+
+def _uses_literal(e: Any) -> bool:
+    """Whether a function literal occurs anywhere in `e`."""
+    return _occurs((ast.FunctionLiteral,), e)
+
+
+def _loops(e: Any) -> bool:
+    """Whether a list comprehension loop occurs anywhere in `e`."""
+    return _occurs((ast.LcFor, ast.LcForC), e)
 
 
 def _clean_let(args: tuple[ast.Argument, ...]) -> bool:
@@ -265,19 +293,27 @@ class _Writer:
         self.count = 0  # temporaries and constants named so far
         self.sites = 0  # call sites resolved at run time
         self.floats: set[str] = set()  # atoms known to be floats (number literals)
+        self.bools: set[str] = {"True", "False"}  # atoms known to be bools (literals, !, ==, !=, && and ||)
         names = () if definition is None else compiler.parameters(definition.params).names
         if len(set(names)) != len(names) or any(name.startswith("$") for name in names):
             raise Unsupported("duplicate or $ parameters")
         if _uses_literal(self.body):
             raise Unsupported("function literal")
-        self.params = [f"p{i}" for i in range(len(names))]
+        # Python parameters named after OpenSCAD's: a call with named arguments passes them by keyword
+        self.params = [f"v_{name}" for name in names]
+        if not all(p.isidentifier() for p in self.params):
+            raise Unsupported("a parameter name Python cannot spell")
         self.env = dict(zip(names, self.params))
+        # each parameter's default expression (None: none, undef); a call may leave out any parameter
+        self.defaults = [] if definition is None else [
+            p[1] if isinstance(p, tuple) else p.default for p in definition.params]
 
     def source(self) -> str:
         self.level = 3
         if self.definition is None:
             self.line(f"return {self.expr(self.body, self.env, '_d')}")
         else:
+            self.fill_defaults()
             self.tail(self.body, self.env, "_d")
         body = self.lines
         self.lines, self.level = [], 0
@@ -286,12 +322,13 @@ class _Writer:
         self.line("_pv = _parent.vars")
         self.line(f"_T = [None] * {self.sites}")
         # _n: the tail calls so far (a loop the closures began goes on here)
-        self.line(f"def _impl(_dyn, _d{''.join(', ' + p for p in self.params)}, *, _n=0):")
+        self.line(f"def _impl(_dyn, _d{''.join(f', {p}=_M' for p in self.params)}, *, _n=0):")
         self.level = 2
         self.line("while True:")
         self.lines.extend(body)
         self.level = 1
         self.line(f"_impl.count = {len(self.params)}")
+        self.line(f"_impl.index = {dict(zip(self.env, range(len(self.params))))!r}")
         self.line(f"_impl.definition = {self.const(self.definition)}")
         self.line("return _impl")
         return "\n".join(self.lines) + "\n"
@@ -329,9 +366,42 @@ class _Writer:
         """A closure run for what it does (assert's check), not its value."""
         self.line(f"_fb({self.const(closure)}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
 
-    @staticmethod
-    def truth(atom: str) -> str:
+    def check(self, e: ast.Assert, env: dict[str, str], depth: str) -> None:
+        """assert()'s check: its condition as code, its failure (and message) the closures'."""
+        parts = self.compiler.assert_parts(e)
+        if parts is None:
+            self.run(self.compiler.assert_check(e), env, depth)
+            return
+        cond = self.expr(parts[0], env, depth)
+        self.line(f"if not {self.truth(cond)}:")
+        self.line(f"    _fb({self.const(parts[1])}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
+
+    def truth(self, atom: str) -> str:
+        if atom in self.bools:
+            return atom
         return f"({atom} if type({atom}) is bool else _truth({atom}))"
+
+    def boolean(self, text: str) -> str:
+        """A temporary holding `text`'s value, a bool (its truth needs no test)."""
+        name = self.assign(text)
+        self.bools.add(name)
+        return name
+
+    def fill_defaults(self) -> None:
+        """Code giving each parameter a call left out its default, evaluated in the definition's
+        scope as Compiler.bind_values does (undef where it has none), at the call's depth."""
+        for param, default in zip(self.params, self.defaults):
+            self.line(f"if {param} is _M:")
+            self.level += 1
+            if default is None:
+                value = "_UNDEF"
+            elif type(default) in (ast.Number, ast.String, ast.Bool, ast.Undef) or (
+                    type(default) is ast.Var and not default.name.startswith("$")):
+                value = self.expr(default, {}, "_d")  # a constant, or the definition scope's variable
+            else:
+                value = self.assign(f"_dflt({self.const(self.compiler(default))}, _parent, _d)")
+            self.line(f"{param} = {value}")
+            self.level -= 1
 
     # ------------------------------------------------------------------ tail positions
 
@@ -353,15 +423,16 @@ class _Writer:
                 raise Unsupported("let() with warnings in tail position")
             self.tail(e.body, self.bind(e.args, env, depth), depth)
         elif kind is ast.Assert and e.body is not None:
-            self.run(self.compiler.assert_check(e), env, depth)
+            self.check(e, env, depth)
             self.tail(e.body, env, depth)
         elif kind is ast.Echo and e.body is not None:
             self.line(f"_echo({self.const(e.args)}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
             self.tail(e.body, env, depth)
         elif kind is ast.Call and type(e.callee) is ast.Var and e.callee.name == self.definition.name:
-            if any(a.name is not None for a in e.args) or len(e.args) != len(self.params):
+            if any(a.name is not None for a in e.args) or len(e.args) > len(self.params):
                 raise Unsupported("tail call not bound positionally")
             atoms = [self.expr(a.value, env, depth) for a in e.args]
+            atoms += ["_M"] * (len(self.params) - len(atoms))  # left out: the loop's top gives the default
             self.line("_n += 1")
             self.line(f"if _n >= _MAXT: _tail_limit({self.const(self.definition)})")
             if atoms:
@@ -416,7 +487,7 @@ class _Writer:
         if kind is ast.Let and _clean_let(e.args):
             return self.expr(e.body, self.bind(e.args, env, depth), depth)
         if kind is ast.Assert:
-            self.run(self.compiler.assert_check(e), env, depth)
+            self.check(e, env, depth)
             return "_UNDEF" if e.body is None else self.expr(e.body, env, depth)
         if kind is ast.Echo and e.body is not None:
             self.line(f"_echo({self.const(e.args)}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
@@ -454,6 +525,7 @@ class _Writer:
             b = self.expr(e.right, env, depth)
             self.line(f"{result} = {self.truth(b)}")
             self.level -= 1
+            self.bools.add(result)
             return result
         b = self.expr(e.right, env, depth)  # OpenSCAD 2021.01 evaluates the right operand first
         a = self.expr(e.left, env, depth)
@@ -463,9 +535,15 @@ class _Writer:
             return self.assign(f"({a} {op} {b}) if {guard} else {general}")
         if op == "==" or op == "!=":
             negation = "not " if op == "!=" else ""
-            return self.assign(f"({a} {op} {b}) if {guard} else {negation}_eq({a}, {b})")
+            empty = [x for x, side in ((a, e.left), (b, e.right)) if type(side) is ast.Vector and not side.items]
+            if empty:  # `v == []` (BOSL2's emptiness test): only the empty vector equals it
+                other = b if empty[0] == a else a
+                return self.boolean(f"{negation}(type({other}) is tuple and not {other})")
+            return self.boolean(f"({a} {op} {b}) if {guard} else {negation}_eq({a}, {b})")
         if op == "/":
             return self.assign(f"({a} / {b}) if {guard} and {b} != 0.0 else {general}")
+        if op == "%":  # C's fmod of two numbers (nan where it is undefined), as operators._mod
+            return self.assign(f"_fmod({a}, {b}) if {guard} else {general}")
         return self.assign(general)
 
     def unary(self, e: ast.UnaryOp, env: dict[str, str], depth: str) -> str:
@@ -473,7 +551,7 @@ class _Writer:
         if e.op == "-":
             return self.assign(f"-{v} if type({v}) is float else _neg({v}, {self.const(e.pos)}, _parent)")
         if e.op == "!":
-            return self.assign(f"not {self.truth(v)}")
+            return self.boolean(f"not {self.truth(v)}")
         if e.op == "+":
             return v
         raise Unsupported(f"unary {e.op}")
@@ -550,13 +628,13 @@ class _Writer:
         if type(e.callee) is not ast.Var or e.callee.name.startswith("$") or e.callee.name in env:
             return self.fallback(e, env, depth)  # a local may hold a function literal: the closures decide
         name = e.callee.name
-        positional = all(a.name is None for a in e.args)
+        named = tuple(a.name for a in e.args if a.name is not None)
         builtin = name not in self.compiler.ev.function_names and self.inlines_builtin(e, env)
-        if not builtin and not positional:
-            return self.fallback(e, env, depth)
+        if not builtin and (len(set(named)) != len(named) or any(n.startswith("$") for n in named)):
+            return self.fallback(e, env, depth)  # warned of, or dynamic: the closures bind it
         k = self.sites
         self.sites += 1
-        site = self.const((name, len(e.args), builtin))
+        site = self.const((name, len(e.args) - len(named), builtin, named))
         result, target = self.temp(), self.temp("_g")
         self.line(f"{target} = _T[{k}]")
         self.line(f"if {target} is None: {target} = _resolve(_T, {k}, {site}, _parent)")
@@ -577,10 +655,11 @@ class _Writer:
         self.line(f"_calls.append({self.const((e.callee.name, e.pos))})")
         self.line("try:")
         self.level += 1
-        self.line(f"if {depth} >= _MAXD: _recursion({target})")
+        self.line(f"if {depth} >= _MAXD: _recursion({target}, {self.const(e.pos)})")
         inner = self.assign(f"{depth} + 1")
-        atoms = [self.expr(a.value, env, inner) for a in e.args]
-        self.line(f"{result} = {target}(_dyn, {inner}{''.join(', ' + a for a in atoms)})")
+        atoms = [self.expr(a.value, env, inner) for a in e.args]  # in source order, as Compiler.bind
+        passed = [atom if a.name is None else f"v_{a.name}={atom}" for a, atom in zip(e.args, atoms)]
+        self.line(f"{result} = {target}(_dyn, {inner}{''.join(', ' + a for a in passed)})")
         self.level -= 1
         self.line("finally:")
         self.line("    _calls.pop()")
@@ -600,9 +679,13 @@ class _Writer:
         name, compiler = e.callee.name, self.compiler
         if name == "is_undef" and len(e.args) == 1 and isinstance(e.args[0].value, ast.Var):
             return self.assign(f"{env[e.args[0].value.name]} is _UNDEF")  # a local: never unknown
-        invoke = self.const(compiler.builtin_invoker(e, compiler.ev.builtin_function(name)))
+        builtin = compiler.ev.builtin_function(name)
         ordered = _builtin_order(e.args)
-        type_tests, _, _, unary = _builtin_tables()
+        type_tests, _, _, unary, eager = _builtin_tables()
+        if builtin in eager:  # every argument read, in order: evaluated here
+            atoms = [self.expr(a.value, env, depth) for a in ordered]
+            return self.assign(f"{self.const(eager[builtin])}([{', '.join(atoms)}])")
+        invoke = self.const(compiler.builtin_invoker(e, builtin))
         if len(ordered) == 1 and (name in type_tests or name in unary or name == "len"):
             v = self.expr(ordered[0].value, env, depth)
             if name in type_tests:

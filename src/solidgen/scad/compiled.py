@@ -15,7 +15,9 @@ What is decided once per node rather than per evaluation:
   call elimination, by name);
 - a builtin call's target, and for the one-argument type tests, math functions
   and len() the result straight from the evaluated argument (the builtin itself
-  where the argument is not a number or list, for its exact warning);
+  where the argument is not a number or list, for its exact warning); str(),
+  concat() and chr(), which read every argument and never warn, get the values
+  without a Call (functions.EAGER);
 - let() bindings and list comprehension loops, as plain loops over prebuilt
   (name, closure) pairs in `LocalScope`s.
 Semantics and messages stay those of `Expressions` (which handles the rare
@@ -47,10 +49,10 @@ if TYPE_CHECKING:
 Closure = Callable[[Scope], Value]
 Emitter = Callable[[Scope, list], None]  # appends what one list element makes
 
-# number-number operators that cannot fail or warn (/, % and ^ have OpenSCAD's own rules)
+# number-number operators that cannot fail or warn (/ and ^ have OpenSCAD's own rules; % is C's fmod)
 FLOAT_OPS: dict[str, Callable[[float, float], Value]] = {
     "+": float.__add__, "-": float.__sub__, "*": float.__mul__, "<": float.__lt__, "<=": float.__le__,
-    ">": float.__gt__, ">=": float.__ge__, "==": float.__eq__, "!=": float.__ne__,
+    ">": float.__gt__, ">=": float.__ge__, "==": float.__eq__, "!=": float.__ne__, "%": ops.fmod,
 }
 COMPREHENSIONS = frozenset({ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC})
 _Undefined = ops.Undefined
@@ -61,13 +63,13 @@ _TABLES: tuple | None = None
 
 
 def _builtin_tables() -> tuple:
-    """(TYPE_TESTS, Call, LazyArgs, the one-argument math functions), imported on first use
+    """(TYPE_TESTS, Call, LazyArgs, the one-argument math functions, EAGER), imported on first use
     (solidgen.scad.functions imports the operators and values this module sits beside)."""
     global _TABLES
     if _TABLES is None:
-        from solidgen.scad.functions import TYPE_TESTS, Call, LazyArgs
+        from solidgen.scad.functions import EAGER, TYPE_TESTS, Call, LazyArgs
         from solidgen.scad.functions_math import _UNARY
-        _TABLES = (TYPE_TESTS, Call, LazyArgs, _UNARY)
+        _TABLES = (TYPE_TESTS, Call, LazyArgs, _UNARY, EAGER)
     return _TABLES
 
 
@@ -630,25 +632,36 @@ class Compiler:
             return body(scope)
         return assert_then
 
-    def assert_check(self, e: ast.Assert) -> Callable[[Scope], None]:
+    def assert_parts(self, e: ast.Assert) -> tuple[Any, Callable[[Scope], None]] | None:
+        """(the condition expression, a function raising the failure in a scope) of assert `e`, or
+        None where no argument is its condition (ev.check_assert's case)."""
         ev, args, pos = self.ev, e.args, e.pos
         positional = [a for a in args if a.name is None]
         named = {a.name: a for a in args if a.name is not None}
         condition = named.get("condition") or (positional[0] if positional else None)
         message = named.get("message") or (positional[1] if len(positional) > 1 else None)
         if condition is None:
-            return lambda scope: ev.check_assert(args, scope, pos)
-        cond = self(condition.value)
+            return None
         text = condition.value
         message_of = None if message is None else self(message.value)
 
-        def check(scope: Scope) -> None:
-            if is_true(cond(scope)):
-                return
+        def fail(scope: Scope) -> None:
             reason = f"Assertion '{ev._fmt.expr_text(text)}' failed"
-            if message_of is not None:
+            if message_of is not None:  # evaluated only now: a message may be costly, or warn
                 reason += f": {ev._fmt.echo_repr(message_of(scope))}"
             raise ev.error(reason, pos)
+        return text, fail
+
+    def assert_check(self, e: ast.Assert) -> Callable[[Scope], None]:
+        parts = self.assert_parts(e)
+        if parts is None:
+            ev, args, pos = self.ev, e.args, e.pos
+            return lambda scope: ev.check_assert(args, scope, pos)
+        cond, fail = self(parts[0]), parts[1]
+
+        def check(scope: Scope) -> None:
+            if not is_true(cond(scope)):
+                fail(scope)
         return check
 
     def _echo(self, e: ast.Echo) -> Closure:
@@ -747,9 +760,13 @@ class Compiler:
                 ev.warn(f"Ignoring unknown function '{name}'", pos)
                 return UNDEF
             return unknown
-        TYPE_TESTS, _, LazyArgs, _UNARY = _builtin_tables()
-        invoke = self.builtin_invoker(e, builtin)
+        TYPE_TESTS, _, LazyArgs, _UNARY, EAGER = _builtin_tables()
         closures = [self(a.value) for a in _builtin_order(e.args)]
+        eager = EAGER.get(builtin)
+        if eager is not None:  # every argument read, in order: evaluated here, no Call made
+            values = _values_of(closures)
+            return lambda scope: eager(values(scope))
+        invoke = self.builtin_invoker(e, builtin)
         bound = LazyArgs.bound
 
         def general(scope: Scope) -> Value:
@@ -893,7 +910,7 @@ class Compiler:
             ev.depth += 1
             if ev.depth > MAX_DEPTH:
                 ev.depth = 0
-                raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.body.pos)
+                raise ev.error(f"Recursion detected calling function '{definition.name}'", site.pos)  # the call's
             try:
                 ready = self.functions.get(id(definition))
                 if ready is None:
@@ -909,16 +926,25 @@ class Compiler:
                 for iteration in range(MAX_TAIL_CALLS):
                     if site.simple and (library is None or ev.file_scope(caller) is library):
                         values = site.values(caller)
-                        if len(values) == count:  # every parameter given by position: nothing to warn of
-                            if generated is not None:  # its frame is its Python locals, its caller `caller`
-                                if iteration:  # a tail call the closures bound: the loop goes on there
-                                    return generated(caller, ev.depth, *values, _n=iteration)
-                                return generated(caller, ev.depth, *values)
+                        given = len(values)
+                        # no parameter named, none too many: nothing to warn of; the generated code
+                        # gives those left out their defaults
+                        if generated is not None and given <= count:
+                            # its frame is its Python locals, its caller `caller`; after a tail call
+                            # the closures bound, the loop goes on there
+                            if iteration:
+                                return generated(caller, ev.depth, *values, _n=iteration)
+                            return generated(caller, ev.depth, *values)
+                        if given == count:
                             frame = LocalScope(parent, dict(zip(names, values)), caller)
                         else:
                             frame = self.bind_values(params, values, site, caller, parent, quiet)
                     else:
                         frame = bind(params, site, caller, parent, quiet)
+                        variables = frame.vars
+                        if generated is not None and type(frame) is LocalScope and len(variables) == count:
+                            # bound (and warned) here, every argument a parameter: the generated code runs it
+                            return generated(caller, ev.depth, *[variables[name] for name in names], _n=iteration)
                     value = body(frame)
                     if type(value) is not _TailCall:
                         return value

@@ -27,6 +27,7 @@ from solidgen.scad.limits import (  # noqa: F401 (re-exported)
     MAX_TRACE,
 )
 from solidgen.scad.loader import read_source
+from solidgen.scad.messages import unrepeated
 from solidgen.scad.runtime_errors import ScadRuntimeError
 from solidgen.scad.values import UNDEF, Range, Value, range_count
 
@@ -137,9 +138,9 @@ class Expressions:
         except (OSError, IndexError):
             pass
         error = ScadRuntimeError(reason, self.display(pos[0]), pos[1], pos[2], source_line)
-        # OpenSCAD names the innermost five calls under way, innermost first
-        error.trace = [f"TRACE: called by '{name}'{self.where(where)}"
-                       for name, where in reversed(self.calls[-MAX_TRACE:])]
+        # OpenSCAD names the innermost twelve calls under way, innermost first (five of a repeated line)
+        error.trace = unrepeated([f"TRACE: called by '{name}'{self.where(where)}"
+                                  for name, where in reversed(self.calls[-MAX_TRACE:])])
         return error
 
     # ------------------------------------------------------------------ arguments
@@ -255,6 +256,13 @@ class Expressions:
         return iter(() if value is UNDEF else (value,))
 
     def range_values(self, r: Range, pos: ast.Pos) -> list[float]:
+        start, end = r.start, r.end
+        if r.step == 1.0 and start.is_integer() and end.is_integer() and -2.0**31 < start <= end < 2.0**31 \
+                and end - start < MAX_RANGE:
+            # whole numbers one apart (most loops): begin + i * 1.0 is exactly the integer begin + i
+            values = list(map(float, range(int(start), int(end) + 1)))
+            values[0] = start  # the first is begin itself (-0 stays -0)
+            return values
         n = range_count(r)
         if n > MAX_RANGE:
             self.warn(f"Bad range parameter in for statement: too many elements ({n})", pos)

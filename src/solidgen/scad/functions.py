@@ -7,17 +7,24 @@ callback in OpenSCAD's words, without the location (the evaluator adds it).
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 from solidgen.scad.functions_dxf import DXF_FUNCTIONS
-from solidgen.scad.functions_lists import LIST_FUNCTIONS
+from solidgen.scad.functions_lists import (
+    LIST_FUNCTIONS,
+    chr_,
+    chr_values,
+    concat,
+    concat_values,
+    str_,
+    str_values,
+)
 from solidgen.scad.functions_math import MATH_FUNCTIONS
 from solidgen.scad.functions_random import rands
 from solidgen.scad.values import UNDEF, FunctionValue, Value
 
-__all__ = ["FUNCTIONS", "TYPE_TESTS", "Call", "LazyArgs"]
+__all__ = ["EAGER", "FUNCTIONS", "TYPE_TESTS", "Call", "LazyArgs"]
 
 _UNREAD = object()
 
@@ -46,6 +53,15 @@ class LazyArgs(Sequence):
 
     def __len__(self) -> int:
         return len(self._closures)
+
+    def __iter__(self) -> Iterator[Value]:
+        """The values in order, each computed on first reading (Sequence's own goes through __getitem__)."""
+        values, closures, scope = self._values, self._closures, self._scope
+        for i, closure in enumerate(closures):
+            value = values[i]
+            if value is _UNREAD:
+                value = values[i] = closure(scope)
+            yield value
 
     def __getitem__(self, index):
         if isinstance(index, slice):
@@ -130,7 +146,7 @@ def _type_test(name: str, test: Callable[[Value], bool]) -> Callable[[Call], Val
 
 
 def _is_num(v: Value) -> bool:
-    return isinstance(v, float) and not isinstance(v, bool) and not math.isnan(v)
+    return isinstance(v, float) and v == v  # not nan (a bool is no float)
 
 
 TYPE_TESTS: dict[str, Callable[[Value], bool]] = {
@@ -142,6 +158,11 @@ TYPE_TESTS: dict[str, Callable[[Value], bool]] = {
     "is_function": lambda v: isinstance(v, FunctionValue),
 }
 """The one-argument type tests, each as a function of the value (the compiled evaluator calls them directly)."""
+
+EAGER: dict[Callable[[Call], Value], Callable[[list[Value]], Value]] = {
+    str_: str_values, concat: concat_values, chr_: chr_values}
+"""Builtins that read every argument once, in order, and never warn, each with its function of the
+argument values: the compiled evaluator evaluates the arguments itself and calls that."""
 
 FUNCTIONS: dict[str, Callable[[Call], Value]] = {
     **MATH_FUNCTIONS,

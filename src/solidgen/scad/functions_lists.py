@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING
 
 from solidgen.scad import utf8
@@ -13,6 +13,9 @@ from solidgen.scad.values import UNDEF, Range, Value
 
 if TYPE_CHECKING:
     from solidgen.scad.functions import Call
+
+
+_FLOATS = frozenset((float,))
 
 
 def _is_num(v: Value) -> bool:
@@ -36,6 +39,10 @@ def _range_values(r: Range) -> list[float]:
 
 
 def _extreme(name: str, better: Callable[[Value, Value], bool]) -> Callable[[Call], Value]:
+    # a vector of numbers only: Python's min/max, which keep the first best by float's own < and >
+    of_floats = min if name == "min" else max
+    floats = frozenset((float,))
+
     def builtin(call: Call) -> Value:
         args = call.all_args()
         if not args:
@@ -43,6 +50,8 @@ def _extreme(name: str, better: Callable[[Value, Value], bool]) -> Callable[[Cal
             return UNDEF
         first = args[0]
         if len(args) == 1 and isinstance(first, tuple) and first:
+            if floats.issuperset(map(type, first)):
+                return of_floats(first)
             best = first[0]
             for v in first[1:]:
                 if better(v, best):
@@ -95,12 +104,15 @@ def cross(call: Call) -> Value:
     if len(a) != len(b) or len(a) not in (2, 3):
         call.warn("Invalid vector size of parameter for cross()")
         return UNDEF
-    for x, y in zip(a, b):  # element by element, as OpenSCAD checks them
-        problem = ("" if not (_is_num(x) and _is_num(y)) else " (NaN)" if math.isnan(x) or math.isnan(y)
-                   else " (INF)" if math.isinf(x) or math.isinf(y) else None)
-        if problem is not None:
-            call.warn(f"Invalid value{problem} in parameter vector for cross()")
-            return UNDEF
+    both = a + b
+    # a problem only where some element is not a finite number: then element by element, as OpenSCAD checks
+    if not (_FLOATS.issuperset(map(type, both)) and all(map(math.isfinite, both))):
+        for x, y in zip(a, b):
+            problem = ("" if not (_is_num(x) and _is_num(y)) else " (NaN)" if math.isnan(x) or math.isnan(y)
+                       else " (INF)" if math.isinf(x) or math.isinf(y) else None)
+            if problem is not None:
+                call.warn(f"Invalid value{problem} in parameter vector for cross()")
+                return UNDEF
     if len(a) == 2:
         return a[0] * b[1] - a[1] * b[0]
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
@@ -122,8 +134,13 @@ def len_(call: Call) -> Value:
 
 def concat(call: Call) -> Value:
     """`concat(a, b, ...)`: vectors spliced, other values appended."""
+    return concat_values(call.all_args())
+
+
+def concat_values(values: Iterable[Value]) -> Value:
+    """concat() of argument values already evaluated (it reads every argument, in order, and never warns)."""
     out: list[Value] = []
-    for v in call.all_args():
+    for v in values:
         if isinstance(v, tuple):
             out.extend(v)
         else:
@@ -172,7 +189,12 @@ def lookup(call: Call) -> Value:
 
 def str_(call: Call) -> Value:
     """`str(a, b, ...)`: the arguments' text, concatenated (raw bytes joined as bytes join)."""
-    return utf8.canonical("".join(str_text(v) for v in call.all_args()))
+    return str_values(call.all_args())
+
+
+def str_values(values: Iterable[Value]) -> Value:
+    """str() of argument values already evaluated (it reads every argument, in order, and never warns)."""
+    return utf8.canonical("".join([v if type(v) is str else str_text(v) for v in values]))
 
 
 def _chr_text(v: Value) -> str:
@@ -192,7 +214,12 @@ def _chr_text(v: Value) -> str:
 
 def chr_(call: Call) -> Value:
     """`chr(n, [n, ...], ...)`: the characters of Unicode code points; invalid ones give ""."""
-    return "".join(_chr_text(v) for v in call.all_args())
+    return chr_values(call.all_args())
+
+
+def chr_values(values: Iterable[Value]) -> Value:
+    """chr() of argument values already evaluated (it reads every argument, in order, and never warns)."""
+    return "".join([_chr_text(v) for v in values])
 
 
 def ord_(call: Call) -> Value:

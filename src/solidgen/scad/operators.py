@@ -68,7 +68,11 @@ def equals(a: Value, b: Value) -> bool:
     if kind is type(b) and (kind is float or kind is str):  # the common cases first
         return a == b
     if kind is tuple and type(b) is tuple:
-        return len(a) == len(b) and all(equals(x, y) for x, y in zip(a, b))
+        if len(a) != len(b):
+            return False
+        if _FLOATS.issuperset(map(type, a)) and _FLOATS.issuperset(map(type, b)):
+            return all(map(float.__eq__, a, b))  # float's own ==: nan is not nan, even the same object
+        return all(map(equals, a, b))
     if isinstance(a, bool) or isinstance(b, bool):
         return isinstance(a, bool) and isinstance(b, bool) and a == b
     if isinstance(a, float) and isinstance(b, float):
@@ -376,6 +380,8 @@ def _mul_fast(a: Value, b: Value) -> object:
         if tb is float:
             if _floats(a):
                 return tuple([x * b for x in a])
+            if all(type(row) is tuple and _floats(row) for row in a):  # matrix * number, rows of any length
+                return tuple([tuple([x * b for x in row]) for row in a])
         elif tb is tuple and a and b:
             fa, fb = a[0], b[0]
             if type(fa) is float:
@@ -391,8 +397,11 @@ def _mul_fast(a: Value, b: Value) -> object:
                 elif type(fb) is tuple and len(fa) == len(b) and _matrix(b, len(fb)) and _matrix(a, len(b)):
                     columns = list(zip(*b))  # matrix * matrix
                     return tuple([tuple([_dot(row, column) for column in columns]) for row in a])
-    elif ta is float and tb is tuple and _floats(b):
-        return tuple([a * x for x in b])
+    elif ta is float and tb is tuple:
+        if _floats(b):
+            return tuple([a * x for x in b])
+        if all(type(row) is tuple and _floats(row) for row in b):  # number * matrix
+            return tuple([tuple([a * x for x in row]) for row in b])
     return _mul(a, b)
 
 
