@@ -614,7 +614,7 @@ _CLI_CASES = [
     ("sphere(1, $fn=1e308);", "at most 1000000 are made", 134),
     ("offset(-1e308) square(10); translate([30, 0]) square(1);", "reaches outside the range", 134),
     ("scale(1e20) square(1); square(1);", "outside the 2D kernel's range", 134),
-    ("square(1);", "2D", 1),
+    ("square(1);", "Current top level object is not a 3D object.", 1),
     ("cube(0);", "Current top level object is empty.", 1),
     ("difference() { cube(1); cube(2, center=true); }", "Current top level object is empty.", 1),
 ]

@@ -167,7 +167,9 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
 
     from solidgen.cli import scad_options
     from solidgen.io.atomic import atomic_write
+    from solidgen.scad.utf8 import write_raw_bytes
 
+    write_raw_bytes(sys.stderr)  # every message (an ERROR of ours too) prints the source's bytes, as openscad's
     known = (".echo", ".csg", ".png", ".stl", ".off", ".obj", ".3mf", ".amf", ".ply", ".glb", ".svg", ".dxf")
     if suffix not in known:
         raise SolidgenError(f"{output}: unknown output format {suffix!r}; expected one of {', '.join(known)}")
@@ -187,27 +189,40 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
     if run.syntax_error is not None:
         raise run.syntax_error  # file:line:column with the line and a caret (the .echo file has openscad's words)
     scad_options.print_lines(lines)
+    from solidgen.csg.evaluate import CACHE
+
+    CACHE.clear()  # as a fresh openscad process: each render-time message is said, as often as openscad says it
     with _render_warnings_stop(flags):
         _write_scad_output(run, model, output, suffix, flags, camera=camera, width=width, height=height,
                            edges=edges, axes=axes, ray_cast=ray_cast, ascii_stl=ascii_stl)
     scad_options.write_deps(run, model, output, flags)
 
 
+# solidgen's word on a text() font that is not installed: openscad's fontconfig takes another one silently
+_FONT_SUBSTITUTED = "Can't find font "
+
+
 @contextlib.contextmanager
 def _render_warnings_stop(flags: OpenScadFlags) -> Iterator[None]:
     """With `--hardwarnings`, a WARNING while rendering (a missing import() file) ends the run as
-    openscad 2021.01 ends it: the line (unless -q), exit 1, no file written."""
-    if not flags.hardwarnings:
-        yield
-        return
+    openscad 2021.01 ends it: the line (unless -q), exit 1, no file written. Without it, every
+    render-time message is shown each time it is given (the evaluator gives it as often as openscad)."""
     import sys
     import warnings
 
     from solidgen.errors import GeometryErrorWarning, GeometryWarning
 
+    if not flags.hardwarnings:
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", GeometryWarning)
+            warnings.filterwarnings("ignore", _FONT_SUBSTITUTED, GeometryWarning)
+            yield
+        return
+
     with warnings.catch_warnings():
         warnings.simplefilter("error", GeometryWarning)
         warnings.simplefilter("always", GeometryErrorWarning)  # an ERROR openscad goes on after, even so
+        warnings.filterwarnings("ignore", _FONT_SUBSTITUTED, GeometryWarning)
         try:
             yield
         except GeometryWarning as stop:
@@ -252,9 +267,10 @@ def _write_scad_output(run, model: Path, output: Path, suffix: str, flags: OpenS
         cam = Camera.from_openscad(camera, projection=flags.projection or "perspective") if camera else None
         atomic_write(output, png_bytes(preview(run.result.root, width=width, height=height, camera=cam)))
     else:
-        if suffix != ".png" and run.result.root.evaluate().is_empty():
-            print("Current top level object is empty.", file=sys.stderr)  # geometry made nothing: openscad's
-            raise SystemExit(1)                                           # words, exit 1, no file
+        unfit = _unfit_geometry(run.result.root.evaluate(), suffix) if suffix != ".png" else ""
+        if unfit:  # openscad's words, exit 1, no file
+            print(f"Current top level object is {unfit}.", file=sys.stderr)
+            raise SystemExit(1)
         _write(run.result.root, output, suffix, camera=camera, width=width, height=height, edges=edges,
                axes=axes, projection=flags.projection, ascii_stl=ascii_stl, fit=(flags.viewall, flags.autocenter))
 
@@ -325,3 +341,18 @@ def convert_file(source: Path, target: Path) -> None:
         raise SolidgenError(f"{source}: no such file")
     mesh = io.load(source)
     io.save(mesh, target)
+
+
+_FLAT_FORMATS = (".svg", ".dxf")
+
+
+def _unfit_geometry(geometry: object, suffix: str) -> str:
+    """What openscad says is wrong with the top level object for the format `suffix` ("empty",
+    "not a 3D object", "not a 2D object"), or "" when it fits."""
+    from solidgen.geom.shape import Shape
+
+    if geometry.is_empty():
+        return "empty"
+    if isinstance(geometry, Shape) != (suffix in _FLAT_FORMATS):
+        return f"not a {'2D' if suffix in _FLAT_FORMATS else '3D'} object"
+    return ""

@@ -76,31 +76,90 @@ def _rule(*types: type) -> Callable:
 
 
 def evaluate(node: N.Node, *, cache: GeometryCache | None = None) -> Value:
-    """The geometry of `node`: a Solid for a 3D tree, a Shape for a 2D one."""
+    """The geometry of `node`: a Solid for a 3D tree, a Shape for a 2D one.
+
+    A subtree met again is computed once, but says its messages again where OpenSCAD would
+    build it again: its geometry cache takes a node's result only when the node's parent is
+    done, so equal siblings are each built (and warn) there.
+    """
     cache = CACHE if cache is None else cache
+    hit = cache.get(node.key)
+    if hit is not None:
+        return hit
+    repeated = _repeated_keys(node)
     done: dict[bytes, Value] = {}
-    stack: list[tuple[N.Node, bool]] = [(node, False)]
+    said: dict[bytes, tuple[N.Node, list]] = {}  # a repeated node, first met, and its own messages
+    cached: set[bytes] = set()  # what OpenSCAD's cache would hold by now
+    stack: list[tuple[N.Node, bool]] = [(node, True), *((child, False) for child in reversed(node.children))]
     while stack:
         current, expanded = stack.pop()
         key = current.key
         if key in done:
+            if key in said and key not in cached:  # OpenSCAD builds it again, its children cached by now
+                _say_again(*said[key], current)
             continue
         if not expanded:
             hit = cache.get(key)
             if hit is not None:
                 done[key] = hit
+                cached.add(key)
                 continue
             stack.append((current, True))
-            stack.extend((child, False) for child in reversed(current.children)
-                         if child.key not in done)
+            stack.extend((child, False) for child in reversed(current.children))
             continue
         rule = _RULES.get(type(current))
         if rule is None:
             raise InvalidArgument(f"no evaluation rule for node type {type(current).__name__}")
-        value = rule(current, [done[c.key] for c in current.children])
-        done[key] = value
-        cache.put(key, value)
+        operands = [done[c.key] for c in current.children]
+        if key in repeated:
+            done[key], messages = _saying(rule, current, operands)
+            said[key] = (current, messages)
+        else:
+            done[key] = rule(current, operands)
+        for child, value in zip(current.children, operands):  # OpenSCAD caches them now
+            cache.put(child.key, value)
+            cached.add(child.key)
+    cache.put(node.key, done[node.key])
     return done[node.key]
+
+
+def _repeated_keys(root: N.Node) -> set[bytes]:
+    """Keys of the subtrees that occur more than once in the tree."""
+    seen, repeated, stack = {root.key}, set(), [root]
+    while stack:
+        for child in stack.pop().children:
+            if child.key in seen:
+                repeated.add(child.key)
+            else:
+                seen.add(child.key)
+                stack.append(child)
+    return repeated
+
+
+def _saying(rule: Callable, node: N.Node, operands: list[Value]) -> tuple[Value, list[tuple[str, type[Warning]]]]:
+    """The rule's value and the geometry messages it gave (given on as well, to be said again)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        value = rule(node, operands)
+    for w in caught:
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return value, [(str(w.message), w.category) for w in caught if issubclass(w.category, GeometryWarning)]
+
+
+def _say_again(first: N.Node, messages: list[tuple[str, type[Warning]]], again: N.Node) -> None:
+    """The messages `first` gave, as the equal node `again` gives them: with its own place."""
+    moved = dict(zip(_placed(first), _placed(again)))
+    for message, category in messages:
+        warnings.warn(moved.get(message, message), category, stacklevel=3)
+
+
+def _placed(node: N.Node) -> tuple[str, ...]:
+    """The node's messages that name its place in the source (where equal nodes differ)."""
+    if isinstance(node, N.Polygon):
+        return node.problems
+    if isinstance(node, N.Unreadable):
+        return (node.problem,)
+    return ()
 
 
 def evaluate_solid(node: N.Node) -> Solid:
@@ -296,6 +355,8 @@ def _text(node: N.Text, _: list) -> Value:
 
 @_rule(N.Polygon)
 def _polygon(node: N.Polygon, _: list) -> Value:
+    for problem in node.problems:  # OpenSCAD prints them while rendering, and goes on
+        warnings.warn(problem, GeometryWarning, stacklevel=2)
     return primitives.polygon(node.points, node.paths)
 
 

@@ -8,7 +8,6 @@ numbers); `solidgen.csg.evaluate` turns nodes into geometry and
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import FrozenInstanceError
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -21,6 +20,11 @@ if TYPE_CHECKING:
     from solidgen.geom.mesh import Mesh
     from solidgen.geom.shape import Shape
     from solidgen.geom.solid import Solid
+
+try:  # hashlib.blake2b itself, without hashlib loading OpenSSL (~5 ms of a preview)
+    from _blake2 import blake2b
+except ImportError:  # a Python without CPython's private module
+    from hashlib import blake2b
 
 Vec = tuple[float, ...]
 
@@ -119,7 +123,7 @@ class Node(NodeAPI):
 
     def _set_key(self) -> None:
         # Computed once at construction from the children's keys: no recursion on deep trees.
-        h = hashlib.blake2b(digest_size=20)
+        h = blake2b(digest_size=20)
         h.update(self.name.encode())
         h.update(self._key_material())
         for child in self.children:
@@ -262,7 +266,7 @@ class Geometry(Node):
 
 def _geometry_digest(value: Solid | Shape | Mesh) -> bytes:
     """Content digest of finished geometry, so equal imports share a cache entry."""
-    h = hashlib.blake2b(digest_size=20)
+    h = blake2b(digest_size=20)
     if hasattr(value, "manifold"):
         mesh = value.manifold.to_mesh64()
         h.update(np.asarray(mesh.vert_properties).tobytes())
@@ -355,13 +359,23 @@ class Unreadable(Node):
     def _children_dim(self) -> int:
         return self.dimension
 
+    def _key_material(self) -> bytes:
+        # not the problem's place: OpenSCAD caches geometry by dump text, so it says it once
+        return repr((self.primitive, self.arguments, self.dimension)).encode()
+
 
 class Polygon(Node):
     name: ClassVar[str] = "polygon"
     points: tuple[Vec, ...] = ()
     paths: tuple[tuple[int, ...], ...] | None = None
     convexity: int = 1
+    written: str = ""  # paths as the .scad call gave them, for the dump ("": the paths above)
+    problems: tuple[str, ...] = ()  # OpenSCAD's WARNINGs on rendering it, with their places
     fixed_dim = 2
+
+    def _key_material(self) -> bytes:
+        # not the problems' places: OpenSCAD caches geometry by dump text, so it says them once
+        return repr((self.points, self.paths, self.convexity, self.written)).encode()
 
 
 class Text(Node):

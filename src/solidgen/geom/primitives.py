@@ -198,9 +198,12 @@ def square(size: Sequence[float], *, center: bool = False) -> Shape:
 
 
 def polygon(points: Sequence[Sequence[float]], paths: Sequence[Sequence[int]] | None = None) -> Shape:
-    """OpenSCAD's polygon: outlines combined by the even-odd rule, so inner paths are holes."""
+    """OpenSCAD's polygon: outlines combined by the even-odd rule, so inner paths are holes.
+
+    No paths (None or empty) is one outline through all the points in order, as in OpenSCAD.
+    """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    if paths is None:
+    if not paths:
         return Shape.from_polygons([pts])
     outlines = []
     for i, path in enumerate(paths):

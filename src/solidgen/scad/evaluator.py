@@ -29,7 +29,7 @@ from solidgen.scad.messages import MessageLog
 from solidgen.scad.modules import BUILTIN_MODULES, PRIMITIVES, BuiltinCall, instantiate
 from solidgen.scad.parser import parse
 from solidgen.scad.runtime_errors import ScadRuntimeError
-from solidgen.scad.values import Range, Value
+from solidgen.scad.values import UNDEF, Range, Value
 
 _STACK_BYTES = 512 * 1024 * 1024
 _CONTROL = {"for", "intersection_for", "let", "echo", "assert", "children", "child", "assign"}
@@ -271,10 +271,14 @@ class Evaluator(Expressions):
         if isinstance(stmt, ast.ModuleCall):
             return self.module_call(stmt, scope)
         if isinstance(stmt, ast.IfElse):
-            branch = stmt.then if self._ops.is_true(self.expr(stmt.cond, scope)) else stmt.otherwise
-            if branch is None:
-                return []  # a false `if` without `else` makes no node at all
-            return [api.group(self.run_body(branch, Scope(parent=scope), self.directory_of(stmt.pos)))]
+            self.calls.append(("if", stmt.pos))  # an instantiation in OpenSCAD: its TRACE lines name it
+            try:
+                branch = stmt.then if self._ops.is_true(self.expr(stmt.cond, scope)) else stmt.otherwise
+                if branch is None:
+                    return []  # a false `if` without `else` makes no node at all
+                return [api.group(self.run_body(branch, Scope(parent=scope), self.directory_of(stmt.pos)))]
+            finally:
+                self.calls.pop()
         if isinstance(stmt, ast.Modifier):
             if stmt.op == "*":
                 return []
@@ -469,16 +473,21 @@ class Evaluator(Expressions):
         return self.result
 
     def check_viewport(self, top: Scope) -> None:
-        """OpenSCAD's complaints about a file's $vpr, $vpt and $vpd that are not a view."""
+        """OpenSCAD's words on a file's $vpr, $vpt, $vpd and $vpf (undef is not set): one that is not
+        a view is a warning; one that is turns --viewall and --autocenter off, with a warning."""
+        view = False
         for name, what in (("$vpr", "a vec3 or vec2 of numbers"), ("$vpt", "a vec3 or vec2 of numbers"),
-                           ("$vpd", "a number")):
+                           ("$vpd", "a number"), ("$vpf", "a number")):
             value = top.vars.get(name, MISSING)
-            if value is MISSING:
+            if value is MISSING or value is UNDEF:
                 continue
-            ok = (isinstance(value, float) if name == "$vpd" else
+            ok = (isinstance(value, float) if what == "a number" else
                   isinstance(value, tuple) and len(value) in (2, 3) and all(isinstance(x, float) for x in value))
+            view = view or ok
             if not ok:
                 self.unplaced_warning(f"Unable to convert {name}={self._fmt.echo_repr(value)} to {what}")
+        if view:
+            self.unplaced_warning("Viewall and autocenter disabled in favor of $vp*")
 
 
 

@@ -9,5 +9,6 @@ MAX_DEPTH = 8596            # nested user function calls (with the modules aroun
 MAX_MODULE_DEPTH = 3462     # nested user module calls before "Recursion detected calling module"
 MAX_TAIL_CALLS = 1_000_000  # tail-recursive iterations of one call
 MAX_RANGE = 999_999         # elements one range may expand to (openscad 2021.01 refuses 1,000,000)
-MAX_TRACE = 5               # calls an ERROR's TRACE lines name
+MAX_TRACE = 12              # calls an ERROR's TRACE lines name (openscad's traceDepth; a line said five
+                            # times in a row is not printed again, so a plain recursion shows five)
 MAX_LOOP = 1_000_000        # iterations of one C-style list-comprehension for

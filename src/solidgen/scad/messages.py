@@ -26,3 +26,12 @@ class MessageLog(list):
                 return
             self._recent.append(line)
         super().append(line)
+
+
+def unrepeated(lines: list[str]) -> list[str]:
+    """`lines` as OpenSCAD prints them in a row (an ERROR's TRACE lines): a line said five times
+    running is not printed again."""
+    log = MessageLog()
+    for line in lines:
+        log.append(line)
+    return list(log)

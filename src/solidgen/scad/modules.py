@@ -265,8 +265,41 @@ def polygon(call: BuiltinCall) -> N.Node | None:
         return N.Unreadable(primitive="polygon", dimension=2, arguments=(
             f"points = {call.show(p.get('points', UNDEF))}, paths = {call.show(p.get('paths', UNDEF))}, "
             f"convexity = {convexity}"), problem=_unconvertible_point(call, p.get("points", UNDEF)))
-    paths = _index_lists(p.get("paths", UNDEF))
-    return api.polygon(points, paths, convexity=convexity)
+    written = p.get("paths", UNDEF)
+    paths, problems = _polygon_paths(written, len(points), call.place())
+    return N.Polygon(points=points, paths=paths, convexity=convexity, written=call.show(written),
+                     problems=problems)
+
+
+def _point_index(value: Value) -> int:
+    """A path entry as OpenSCAD 2021.01 reads it: `(unsigned int)toDouble()` on x86-64.
+
+    A non-number is 0; a number is truncated to a 64-bit integer and its low 32 bits
+    kept (-1 is 4294967295); NaN, infinities and numbers past 2**63 give 0.
+    """
+    if type(value) is not float or not -2.0**63 < value < 2.0**63:
+        return 0
+    return int(value) % 2**32
+
+
+def _polygon_paths(value: Value, count: int, place: str) -> tuple[tuple[tuple[int, ...], ...], tuple[str, ...]]:
+    """The outlines OpenSCAD 2021.01 makes of polygon()'s `paths` among `count` points, and the
+    WARNINGs it prints while rendering for indices past the points (those are left out).
+
+    Anything but a vector, and an empty one, is no paths (all points in order); an entry
+    that is not a vector is an empty outline.
+    """
+    outlines, problems = [], []
+    for i, entry in enumerate(value if isinstance(value, tuple) else ()):
+        outline = []
+        for j, index in enumerate(entry if isinstance(entry, tuple) else ()):
+            k = _point_index(index)
+            if k < count:
+                outline.append(k)
+            else:
+                problems.append(f"Point index {k} is out of bounds (from paths[{i}][{j}]){place}")
+        outlines.append(tuple(outline))
+    return tuple(outlines), tuple(problems)
 
 
 def _group(call: BuiltinCall) -> N.Node:

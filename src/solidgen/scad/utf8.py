@@ -13,8 +13,9 @@ free of them (all valid UTF-8) take Python's own per-code-point operations.
 from __future__ import annotations
 
 import re
+from typing import TextIO
 
-__all__ = ["decode", "encode", "has_raw_bytes", "characters", "length", "canonical"]
+__all__ = ["decode", "encode", "has_raw_bytes", "characters", "length", "canonical", "write_raw_bytes"]
 
 _RAW = re.compile("[\udc80-\udcff]")
 
@@ -30,6 +31,14 @@ def decode(data: bytes) -> str:
 def encode(text: str) -> bytes:
     """The bytes a string stands for: invalid source bytes come back out as they went in."""
     return text.encode("utf-8", "surrogateescape")
+
+
+def write_raw_bytes(stream: TextIO) -> None:
+    """Have a text stream (stderr) write a string's invalid source bytes as those bytes, as
+    OpenSCAD prints them, instead of escaping them as \\udcXX; the stream is changed in place."""
+    reconfigure = getattr(stream, "reconfigure", None)  # a stand-in stream without it writes text as given
+    if reconfigure is not None and getattr(stream, "errors", None) != "surrogateescape":
+        reconfigure(errors="surrogateescape")
 
 
 def has_raw_bytes(text: str) -> bool:
