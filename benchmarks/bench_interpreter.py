@@ -2,9 +2,8 @@
 
 Every run is a whole process, as a user starts it:
 
-- solidgen: `python -m solidgen.cli.main render in.scad -o out.echo` (where the CLI
-  has no .echo output yet, out.csg, which evaluates the whole program too, with the
-  ECHO/WARNING lines on stderr), `out.stl` for geometry;
+- solidgen: `python -m solidgen.cli.entry render in.scad -o out.echo` (what the `solidgen`
+  command runs), `out.stl` for geometry;
 - openscad 2021.01: `openscad -o out.echo in.scad` (`out.stl` for geometry);
 - the Python peer `openscad-evaluator` 1.8.1 (lark + manifold3d) and its C++ port
   `openscad-cpp-evaluator` 1.50.2, run by a Python 3.12 that has them installed
@@ -256,23 +255,11 @@ class Tool:
         return Run(seconds, lines, done.returncode, note)
 
 
-def solidgen_echo_suffix() -> str:
-    """'.echo' once the CLI writes echo files, else '.csg' (which evaluates the whole program too)."""
-    with tempfile.TemporaryDirectory() as tmp:
-        scad = Path(tmp) / "probe.scad"
-        scad.write_text("echo(1);\n")
-        done = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "render", str(scad), "-o",
-                               str(Path(tmp) / "probe.echo")], capture_output=True, text=True,
-                              check=False)
-        return ".echo" if done.returncode == 0 else ".csg"
-
-
 def make_tools(args: argparse.Namespace) -> tuple[list[Tool], list[str]]:
     """The tools this run can use, and notes on those it skips."""
     notes: list[str] = []
-    suffix = solidgen_echo_suffix()
-    tools = [Tool("solidgen", lambda s, o: [sys.executable, "-m", "solidgen.cli.main", "render", str(s),
-                                            "-o", str(o)], suffix, "file" if suffix == ".echo" else "stderr")]
+    tools = [Tool("solidgen", lambda s, o: [sys.executable, "-m", "solidgen.cli.entry", "render", str(s),
+                                            "-o", str(o)], ".echo", "file")]
     openscad = None if args.no_openscad else shutil.which("openscad")
     if openscad:
         tools.append(Tool("openscad", lambda s, o: [openscad, "-o", str(o), str(s)], ".echo", "file"))

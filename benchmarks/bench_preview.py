@@ -214,7 +214,7 @@ def main(argv: list[str] | None = None) -> int:
               f" {'solidgen cpu s':>15} {'openscad cpu s':>15}")
         solidgen = [str(Path(sys.executable).with_name("solidgen"))]
         if not Path(solidgen[0]).exists():
-            solidgen = [sys.executable, "-m", "solidgen.cli.main"]
+            solidgen = [sys.executable, "-m", "solidgen.cli.entry"]
         with tempfile.TemporaryDirectory() as tmp:
             env = {**os.environ, "PYTHONPYCACHEPREFIX": str(Path(tmp, "pycache"))}
             env.pop("PYTHONDONTWRITEBYTECODE", None)

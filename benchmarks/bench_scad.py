@@ -40,7 +40,7 @@ def main() -> int:
     parser.add_argument("--openscad-timeout", type=float, default=300.0)
     parser.add_argument("--no-openscad", action="store_true")
     args = parser.parse_args()
-    solidgen = [sys.executable, "-m", "solidgen.cli.main"]
+    solidgen = [sys.executable, "-m", "solidgen.cli.entry"]
     openscad = None if args.no_openscad else shutil.which("openscad")
     print(f"{'model':18} {'solidgen s':>11} {'openscad s':>12} {'speed-up':>9}  volumes")
     failed = False

@@ -31,12 +31,12 @@ SMALL_SCAD = "difference() {\n    cube(10);\n    sphere(6);\n}\n"
 
 
 def solidgen_command() -> list[str]:
-    """The venv's `solidgen` console script beside this interpreter, else `python -m solidgen.cli.main`."""
+    """The venv's `solidgen` console script beside this interpreter, else `python -m solidgen.cli.entry`."""
     script = Path(sys.executable).with_name("solidgen")
     if script.exists() and os.access(script, os.X_OK):
         return [str(script)]
     found = shutil.which("solidgen")
-    return [found] if found else [sys.executable, "-m", "solidgen.cli.main"]
+    return [found] if found else [sys.executable, "-m", "solidgen.cli.entry"]
 
 
 def time_process(cmd: list[str], runs: int, *, cwd: Path, output: Path | None = None,

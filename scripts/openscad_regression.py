@@ -190,7 +190,7 @@ def command(case: Case, output: Path, binary: str | None) -> list[str]:
     """The command line that runs `case`: openscad's as ctest builds it, or `solidgen render`."""
     if binary:
         return [binary, str(case.source), *case.args, "-o", str(output)]
-    return [sys.executable, "-m", "solidgen.cli.main", "render", "-o", str(output), str(case.source),
+    return [sys.executable, "-m", "solidgen.cli.entry", "render", "-o", str(output), str(case.source),
             *case.args]
 
 

@@ -22,7 +22,7 @@ PLATE_CSG = "difference() {\n\tcube(size = [40, 10, 10], center = false);\n\tgro
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "solidgen.cli.main", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "solidgen.cli.entry", *map(str, args)],
                           capture_output=True, text=True, timeout=120)
 
 

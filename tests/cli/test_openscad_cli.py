@@ -342,7 +342,7 @@ def test_empty_top_level_object(models, monkeypatch, capsys):
 
 
 def test_no_traceback_from_a_subprocess(models):
-    done = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "render", "-o", "x.amf", "bad.scad"],
+    done = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "render", "-o", "x.amf", "bad.scad"],
                           cwd=models, capture_output=True, text=True, timeout=120, check=False)
     assert done.returncode == 1 and "Traceback" not in done.stderr
     assert done.stderr.startswith("ERROR: ") and "bad.scad:2:3: syntax error" in done.stderr
@@ -466,7 +466,7 @@ def test_same_as_openscad_binary(models, tmp_path):
     for args in commands:
         theirs = subprocess.run([openscad, "-o", "theirs.echo", *args], cwd=models, capture_output=True,
                                 timeout=60, check=False)
-        ours = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "render", "-o", "ours.echo", *args],
+        ours = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "render", "-o", "ours.echo", *args],
                               cwd=models, capture_output=True, timeout=120, check=False)
         assert ours.returncode == theirs.returncode, args
         assert (models / "ours.echo").read_bytes() == (models / "theirs.echo").read_bytes(), args

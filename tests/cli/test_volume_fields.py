@@ -20,7 +20,7 @@ model = (sphere(r) & box(1.5 * r)) - cylinder(0.4 * r, 4 * r)
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "solidgen.cli.main", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "solidgen.cli.entry", *map(str, args)],
                           capture_output=True, text=True, timeout=120)
 
 

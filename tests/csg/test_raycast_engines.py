@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 import solidgen as sg
-from solidgen.cli.preview import plain_preview_args
 from solidgen.csg.raycast import front as walk
 from solidgen.csg.raycast.preview import default_camera
 from solidgen.csg.raycast.rays import camera_rays, pixel_rects
@@ -129,22 +128,6 @@ def test_walk_is_not_used_where_it_does_not_apply() -> None:
     eye_inside = Camera.from_openscad("0,0,0,55,0,25,1")
     rays = camera_rays(eye_inside, W, H)
     assert not walk.applies(inside, pixel_rects(np.stack([lf.corners for lf in inside.leaves]), rays))
-
-
-def test_plain_preview_command_lines() -> None:
-    args = plain_preview_args(["render", "m.scad", "--preview", "--imgsize=800,600", "-o", "x.png", "-Dn=3",
-                               "-D", "r=2", "--camera", "0,0,0,55,0,25,100"])
-    assert args == {"define": ["n=3", "r=2"], "imgsize": "800,600", "output": Path("x.png"),
-                    "camera": "0,0,0,55,0,25,100", "model": Path("m.scad"), "preview": True}
-    assert plain_preview_args(["render", "m.scad", "--preview", "--output=y.png"])["output"] == Path("y.png")
-    for other in (["render", "m.scad", "-o", "x.png"],  # not a preview
-                  ["render", "m.scad", "--preview", "--edges", "-o", "x.png"],
-                  ["render", "m.scad", "--preview", "--help"],
-                  ["render", "a.scad", "b.scad", "--preview", "-o", "x.png"],
-                  ["render", "m.scad", "--preview", "-o"],
-                  ["--debug", "render", "m.scad", "--preview", "-o", "x.png"],
-                  ["info", "m.scad"]):
-        assert plain_preview_args(other) is None
 
 
 @pytest.mark.slow

@@ -106,7 +106,7 @@ def test_bad_input_raises_solidgen_errors(tmp_path, monkeypatch, args, message):
     (["animate", "life", "-o", "x.gif", "--meshes", "m"], "2D and has no meshes"),
 ])
 def test_the_command_prints_one_error_line(tmp_path, args, message):
-    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.main", *args, "--imgsize", "32,32"],
+    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", *args, "--imgsize", "32,32"],
                           cwd=tmp_path, capture_output=True, text=True, check=False)
     assert proc.returncode == 1
     assert proc.stderr.startswith("ERROR: ") and message in proc.stderr

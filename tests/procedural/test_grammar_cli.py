@@ -13,7 +13,7 @@ from solidgen.io import load
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "solidgen.cli.main", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "solidgen.cli.entry", *map(str, args)],
                           capture_output=True, text=True, timeout=300, check=False)
 
 

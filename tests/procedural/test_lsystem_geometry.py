@@ -128,7 +128,7 @@ def test_cli_list_and_errors(tmp_path):
     assert listed.exit_code == 0 and "hilbert_3d" in listed.output and "abop_1_24f" in listed.output
     bad = tmp_path / "bad.lsys"
     bad.write_text("axiom: F\nF -> F(1,\n")
-    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "lsystem", str(bad), "-o",
+    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "lsystem", str(bad), "-o",
                            str(tmp_path / "x.txt")], capture_output=True, text=True, timeout=120, check=False)
     assert proc.returncode == 1
     assert f"ERROR: {bad}:2:7: unclosed '('" in proc.stderr + proc.stdout

@@ -96,7 +96,7 @@ def test_bad_shell_parameters_are_refused():
 
 def test_shell_command_writes_meshes_and_pictures(tmp_path):
     stl, png = tmp_path / "s.stl", tmp_path / "s.png"
-    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "shell", "nautilus", "-o", stl, "-o", png,
+    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "shell", "nautilus", "-o", stl, "-o", png,
                            "--turns", "2", "--steps", "16", "--imgsize", "120,100", "--seed", "1"],
                           capture_output=True, text=True, timeout=120, check=False)
     assert proc.returncode == 0, proc.stderr
@@ -107,7 +107,7 @@ def test_shell_command_writes_meshes_and_pictures(tmp_path):
     image = np.asarray(Image.open(png))
     assert image.shape == (100, 120, 3)
     assert (np.abs(image.astype(int) - image[0, 0]).sum(axis=2) > 30).mean() > 0.05  # a shell is drawn
-    bad = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "shell", "clam", "-o", stl],
+    bad = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "shell", "clam", "-o", stl],
                          capture_output=True, text=True, timeout=120, check=False)
     assert bad.returncode == 1 and bad.stderr.startswith("ERROR: unknown preset 'clam'")
 

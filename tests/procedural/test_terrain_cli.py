@@ -125,7 +125,7 @@ def test_errors_print_one_line_and_exit_1(tmp_path) -> None:
     import subprocess
     import sys
 
-    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "noise", "-o", str(tmp_path / "n.png"),
+    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "noise", "-o", str(tmp_path / "n.png"),
                            "--kind", "worley"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 1
     assert proc.stderr.startswith("ERROR: --kind must be one of") and "Traceback" not in proc.stderr

@@ -40,7 +40,7 @@ def run_test_file(bosl2: Path, test: Path, out_dir: Path, env: dict[str, str]) -
     out = out_dir / f"{test.stem}.echo"
     start = time.perf_counter()
     try:
-        done = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "render",
+        done = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "render",
                                str(test.relative_to(bosl2)), "-o", str(out)],
                               cwd=bosl2, env=env, capture_output=True, text=True, timeout=TIMEOUT_S,
                               check=False)

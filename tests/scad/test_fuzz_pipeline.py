@@ -624,7 +624,7 @@ _CLI_CASES = [
 def test_cli_fails_cleanly(tmp_path: Path, source: str, says: str, openscad_code: int) -> None:
     (tmp_path / "bad.scad").write_text(source + "\n")
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
-    run = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "render", "bad.scad", "-o", "out.stl"],
+    run = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "render", "bad.scad", "-o", "out.stl"],
                          cwd=tmp_path, capture_output=True, text=True, timeout=120, env=env, check=False)
     assert run.returncode != 0 and openscad_code != 0
     assert "Traceback" not in run.stderr and "internal error" not in run.stderr, run.stderr
@@ -659,7 +659,7 @@ def test_outlines_with_infinite_points_are_dropped() -> None:
 def test_surface_of_a_missing_file_warns_and_goes_on(tmp_path: Path) -> None:
     # openscad 2021.01 (while rendering): WARNING: The file '/abs/path/a.png' couldn't be opened.
     (tmp_path / "s.scad").write_text('surface("a.png"); cube(1);\n')
-    run = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "render", "s.scad", "-o", "out.stl"],
+    run = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "render", "s.scad", "-o", "out.stl"],
                          cwd=tmp_path, capture_output=True, text=True, timeout=120, check=False)
     assert run.returncode == 0, run.stderr
     assert f"WARNING: The file '{tmp_path.resolve() / 'a.png'}' couldn't be opened." in run.stderr.splitlines()

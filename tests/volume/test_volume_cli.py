@@ -77,7 +77,7 @@ def test_tetra_writes_vtk_and_medit(tmp_path: Path) -> None:
 
 def test_bad_output_suffix_is_an_error_without_traceback(messy_stl: tuple[Path, float], tmp_path: Path) -> None:
     source, _ = messy_stl
-    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.main", "repair", str(source), "-o",
+    proc = subprocess.run([sys.executable, "-m", "solidgen.cli.entry", "repair", str(source), "-o",
                            str(tmp_path / "clean.png")], capture_output=True, text=True, timeout=120, check=False)
     assert proc.returncode == 1
     assert "ERROR:" in proc.stderr and "cannot write a repaired mesh as .png" in proc.stderr

@@ -26,6 +26,26 @@ def parse_imgsize(text: str) -> tuple[int, int]:
     return w, h
 
 
+def render_command(*, model: Path, output: Path, define: list[str], camera: str | None = None,
+                   imgsize: str = "1024,768", edges: bool = False, axes: bool = False, preview: bool = False,
+                   animate: int | None = None, param_file: Path | None = None, param_set: str | None = None,
+                   hardwarnings: bool = False, check_parameters: str | None = None,
+                   check_parameter_ranges: str | None = None, quiet: bool = False, deps_file: Path | None = None,
+                   make_command: str | None = None, export_format: str | None = None, full_render: bool = False,
+                   viewall: bool = False, autocenter: bool = False, colorscheme: str | None = None,
+                   projection: str | None = None, view: str | None = None) -> None:
+    """`solidgen render`, its options already read (by typer, or by cli.plain); the defaults are render's."""
+    from solidgen.cli.scad_options import flags_from_options
+
+    scad = flags_from_options(param_file=param_file, param_set=param_set, hardwarnings=hardwarnings,
+                              check_parameters=check_parameters, check_parameter_ranges=check_parameter_ranges,
+                              quiet=quiet, deps_file=deps_file, make_command=make_command, render=full_render,
+                              preview=preview, viewall=viewall, autocenter=autocenter, colorscheme=colorscheme,
+                              projection=projection, view=view)
+    render_model(model, output, define, camera=camera, imgsize=imgsize, edges=edges, axes=axes,
+                 preview=preview, animate=animate, scad=scad, export_format=export_format)
+
+
 def render_model(model: Path, output: Path, defines: list[str], *, camera: str | None,
                  imgsize: str, edges: bool, axes: bool, preview: bool = False,
                  animate: int | None = None, scad: OpenScadFlags | None = None,

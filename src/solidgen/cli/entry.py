@@ -1,10 +1,10 @@
 """The `solidgen` command's entry point: errors as one line, and a fast path past typer.
 
-A plain `solidgen render MODEL --preview -o OUT` (the interactive preview) goes
-straight to the renderer: importing typer and click costs a noticeable part of
-a quarter-second process. That process also starts OpenBLAS with one thread and
-lets malloc keep freed memory (`one_blas_thread`, `keep_freed_memory`). Every
-other command line is typer's (cli.main).
+A plain `solidgen render ...` command line (render's own options only, see
+cli.plain) goes straight to the renderer: importing typer, click and pydantic
+costs more than a small model takes to evaluate. A preview's process also starts
+OpenBLAS with one thread and lets malloc keep freed memory (`one_blas_thread`,
+`keep_freed_memory`). Every other command line is typer's (cli.main).
 """
 
 from __future__ import annotations
@@ -98,15 +98,16 @@ def main() -> None:
 
         print(f"solidgen {__version__}")
         return
-    from solidgen.cli.preview import plain_preview_args
+    from solidgen.cli.plain import render_args
 
-    plain = plain_preview_args(argv)
+    plain = render_args(argv)
     if plain is not None:
-        from solidgen.cli.preview import render_plain_preview
+        from solidgen.cli.commands import render_command
 
-        one_blas_thread()
-        keep_freed_memory()
-        guarded(lambda: render_plain_preview(**plain))
+        if plain.get("preview"):
+            one_blas_thread()
+            keep_freed_memory()
+        guarded(lambda: render_command(**plain))
         return
     from solidgen.cli.main import app
 

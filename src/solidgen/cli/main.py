@@ -79,16 +79,15 @@ def render(
 
     Takes openscad's command line too (solidgen render -o out.stl in.scad -D 'x=[1,2]*2').
     """
-    from solidgen.cli.commands import render_model
-    from solidgen.cli.scad_options import flags_from_options
+    from solidgen.cli.commands import render_command
 
-    scad = flags_from_options(param_file=param_file, param_set=param_set, hardwarnings=hardwarnings,
-                              check_parameters=check_parameters, check_parameter_ranges=check_parameter_ranges,
-                              quiet=quiet, deps_file=deps_file, make_command=make_command, render=full_render,
-                              preview=preview, viewall=viewall, autocenter=autocenter, colorscheme=colorscheme,
-                              projection=projection, view=view)
-    render_model(model, output, define or [], camera=camera, imgsize=imgsize, edges=edges, axes=axes,
-                 preview=preview, animate=animate, scad=scad, export_format=export_format)
+    render_command(model=model, output=output, define=define or [], camera=camera, imgsize=imgsize, edges=edges,
+                   axes=axes, preview=preview, animate=animate, param_file=param_file, param_set=param_set,
+                   hardwarnings=hardwarnings, check_parameters=check_parameters,
+                   check_parameter_ranges=check_parameter_ranges, quiet=quiet, deps_file=deps_file,
+                   make_command=make_command, export_format=export_format, full_render=full_render,
+                   viewall=viewall, autocenter=autocenter, colorscheme=colorscheme, projection=projection,
+                   view=view)
 
 
 @app.command()

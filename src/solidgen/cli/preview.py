@@ -6,58 +6,6 @@ from pathlib import Path
 
 from solidgen.errors import SolidgenError
 
-_VALUE_OPTIONS = {"-o": "output", "--output": "output", "-D": "define", "--camera": "camera",
-                  "--imgsize": "imgsize"}
-
-
-def plain_preview_args(argv: list[str]) -> dict[str, object] | None:
-    """The arguments of `render` for a plain `render MODEL --preview -o OUT [-D ..] [--camera ..] [--imgsize ..]`
-    command line, or None for any other (which typer then parses).
-
-    typer coerces every option through pydantic, whose import costs about a tenth of a second of
-    the whole process; a preview's short command line needs none of it.
-    """
-    if not argv or argv[0] != "render":
-        return None
-    found: dict[str, object] = {"define": []}
-    models = []
-    preview = False
-    words = iter(argv[1:])
-    for word in words:
-        if word == "--preview":
-            preview = True
-            continue
-        name, attached = word, None
-        if word.startswith("--") and "=" in word:
-            name, attached = word.split("=", 1)
-        elif word[:2] in ("-o", "-D") and len(word) > 2:
-            name, attached = word[:2], word[2:]
-        if name in _VALUE_OPTIONS:
-            value = attached if attached is not None else next(words, None)
-            if value is None:
-                return None
-            key = _VALUE_OPTIONS[name]
-            if key == "define":
-                found["define"].append(value)  # type: ignore[union-attr]
-            else:
-                found[key] = value
-            continue
-        if word.startswith("-"):
-            return None  # --help, --edges, --animate, ...: typer's job
-        models.append(word)
-    if not preview or len(models) != 1 or "output" not in found:
-        return None
-    found["model"], found["output"], found["preview"] = Path(models[0]), Path(str(found["output"])), True
-    return found
-
-
-def render_plain_preview(*, model: Path, output: Path, define: list[str], preview: bool = True,
-                         camera: str | None = None, imgsize: str = "1024,768") -> None:
-    """What `render` does with the arguments `plain_preview_args` read (its defaults are render's)."""
-    from solidgen.cli.commands import render_model
-
-    render_model(model, output, define, camera=camera, imgsize=imgsize, edges=False, axes=False, preview=preview)
-
 
 def _frame_model(model: Path, params: dict[str, object], t: float | None):
     """The model's node with $t = t (.scad) or the parameter t (.py, read with `param("t", 0.0)`)."""
