@@ -5,7 +5,6 @@ and of a preview), as openscad 2021.01 prints them (recorded from the binary), n
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 
 import pytest
@@ -24,40 +23,29 @@ def _missing_import(folder: Path) -> bytes:
     return b"WARNING: Can't open import file '" + os.fsencode(folder) + b"/n\xe9.stl', import() at line 3\n"
 
 
-def _render(args: list[str], cwd: Path, monkeypatch) -> int:
-    """`solidgen render *args` in this process through the command's own entry point."""
-    monkeypatch.chdir(cwd)
-    monkeypatch.setattr(sys, "argv", ["solidgen", "render", *args])
-    try:
-        entry.main()
-    except SystemExit as stop:
-        return stop.code if isinstance(stop.code, int) else 1
-    return 0
-
-
 def _messages(err: bytes) -> bytes:
     """The ECHO, WARNING, ERROR and TRACE lines of a run's stderr."""
     return b"".join(line for line in err.splitlines(keepends=True)
                     if line.startswith((b"ECHO:", b"WARNING:", b"ERROR:", b"TRACE:")))
 
 
-def test_the_echo_file_keeps_the_bytes(tmp_path: Path, monkeypatch) -> None:
+def test_the_echo_file_keeps_the_bytes(tmp_path: Path, render_status) -> None:
     (tmp_path / "u.scad").write_bytes(MODEL)
-    assert _render(["-o", "u.echo", "u.scad"], tmp_path, monkeypatch) == 0
+    assert render_status(["-o", "u.echo", "u.scad"], tmp_path) == 0
     assert (tmp_path / "u.echo").read_bytes() == ECHO
 
 
 @pytest.mark.parametrize("args", [["-o", "u.stl", "u.scad"], ["u.scad", "--preview", "-o", "u.png"]])
-def test_render_and_preview_print_the_bytes(tmp_path: Path, monkeypatch, capfdbinary, args) -> None:
+def test_render_and_preview_print_the_bytes(tmp_path: Path, render_status, capfdbinary, args) -> None:
     (tmp_path / "u.scad").write_bytes(MODEL)
-    assert _render(args, tmp_path, monkeypatch) == 0
+    assert render_status(args, tmp_path) == 0
     assert _messages(capfdbinary.readouterr().err) == ECHO + _missing_import(tmp_path)
 
 
 @pytest.mark.parametrize("args", [["-o", "s.stl", "s.scad"], ["s.scad", "--preview", "-o", "s.png"]])
-def test_a_stopping_error_prints_the_bytes(tmp_path: Path, monkeypatch, capfdbinary, args) -> None:
+def test_a_stopping_error_prints_the_bytes(tmp_path: Path, render_status, capfdbinary, args) -> None:
     (tmp_path / "s.scad").write_bytes(STOPPED)
-    assert _render(args, tmp_path, monkeypatch) == 1
+    assert render_status(args, tmp_path) == 1
     assert _messages(capfdbinary.readouterr().err) == STOPPED_LINES
 
 

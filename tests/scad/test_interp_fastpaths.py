@@ -9,13 +9,12 @@ openscad binary's recorded output or with the general rule it shortcuts.
 from __future__ import annotations
 
 import math
-from decimal import ROUND_HALF_UP, Context, Decimal
 
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from solidgen.csg.dump import number
+from solidgen.csg.dump import number, number_by_decimal
 from solidgen.scad import codegen
 from solidgen.scad import operators as ops
 from solidgen.scad.evaluator import Evaluator, evaluate_source
@@ -79,36 +78,13 @@ def test_defaults_named_arguments_and_asserts_as_openscad(mode: str, monkeypatch
     assert outcome(SOURCE) == RECORDED
 
 
-_SIX = Context(prec=6, rounding=ROUND_HALF_UP)
-
-
-def _number_by_decimal(x: float) -> str:
-    """OpenSCAD's six significant digits by the exact binary value (dump.number's general rule)."""
-    if math.isnan(x):
-        return "nan"
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    if x == 0:
-        return "0"
-    d = _SIX.plus(Decimal(x))
-    exponent, (sign, digits, _) = d.adjusted(), d.as_tuple()
-    mantissa, prefix = "".join(map(str, digits)).rstrip("0") or "0", "-" if sign else ""
-    if exponent < -5 or exponent >= 6:
-        head, tail = mantissa[0], mantissa[1:]
-        return f"{prefix}{head}{'.' + tail if tail else ''}e{'+' if exponent > 0 else '-'}{abs(exponent)}"
-    if exponent < 0:
-        return f"{prefix}0.{'0' * (-exponent - 1)}{mantissa}"
-    whole, frac = mantissa[:exponent + 1], mantissa[exponent + 1:]
-    return f"{prefix}{whole.ljust(exponent + 1, '0')}{'.' + frac if frac else ''}"
-
-
 _SHORT = st.builds(lambda n, places: round(n / 10 ** places, places), st.integers(-10**8, 10**8), st.integers(0, 7))
 
 
 @given(st.one_of(st.floats(), _SHORT, st.integers(-2 * 10**6, 2 * 10**6).map(float),
                  st.integers(-10**7, 10**7).map(lambda n: n / 2)))
 def test_number_shortcuts_agree_with_the_decimal_rule(x: float) -> None:
-    assert number(x) == _number_by_decimal(x)
+    assert number(x) == number_by_decimal(x)
 
 
 _ELEMENTS = st.one_of(st.floats(), st.sampled_from((0.0, 1.0, math.nan)), st.booleans())

@@ -41,6 +41,11 @@ def number(x: float) -> str:
     shortest = repr(x)  # six significant digits or fewer, positional: already its own rounding
     if "e" not in shortest and "n" not in shortest and len(shortest.lstrip("-0.").replace(".", "")) <= 6:
         return shortest
+    return number_by_decimal(x)
+
+
+def number_by_decimal(x: float) -> str:
+    """`number`'s general rule, by the exact binary value of `x` (its shortcuts give the same text)."""
     if math.isnan(x):
         return "nan"
     if math.isinf(x):

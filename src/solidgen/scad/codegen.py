@@ -515,16 +515,8 @@ class _Writer:
         op = e.op
         if op == "&&" or op == "||":
             a = self.expr(e.left, env, depth)
-            result = self.temp()
-            self.line(f"if {'not ' if op == '&&' else ''}{self.truth(a)}:")
-            self.level += 1
-            self.line(f"{result} = {op == '||'}")
-            self.level -= 1
-            self.line("else:")
-            self.level += 1
-            b = self.expr(e.right, env, depth)
-            self.line(f"{result} = {self.truth(b)}")
-            self.level -= 1
+            result = self.choose(f"{'not ' if op == '&&' else ''}{self.truth(a)}", lambda: str(op == "||"),
+                                 lambda: self.truth(self.expr(e.right, env, depth)))
             self.bools.add(result)
             return result
         b = self.expr(e.right, env, depth)  # OpenSCAD 2021.01 evaluates the right operand first
@@ -558,15 +550,18 @@ class _Writer:
 
     def ternary(self, e: ast.Ternary, env: dict[str, str], depth: str) -> str:
         cond = self.expr(e.cond, env, depth)
+        return self.choose(self.truth(cond), lambda: self.expr(e.then, env, depth),
+                           lambda: self.expr(e.otherwise, env, depth))
+
+    def choose(self, test: str, first: Callable[[], str], second: Callable[[], str]) -> str:
+        """A temporary set to `first()` if `test` else to `second()`, each arm's code written under
+        its own branch, so only the chosen one runs (`&&`, `||` and `?:` short-circuit)."""
         result = self.temp()
-        self.line(f"if {self.truth(cond)}:")
-        self.level += 1
-        self.line(f"{result} = {self.expr(e.then, env, depth)}")
-        self.level -= 1
-        self.line("else:")
-        self.level += 1
-        self.line(f"{result} = {self.expr(e.otherwise, env, depth)}")
-        self.level -= 1
+        for keyword, arm in ((f"if {test}:", first), ("else:", second)):
+            self.line(keyword)
+            self.level += 1
+            self.line(f"{result} = {arm()}")
+            self.level -= 1
         return result
 
     def vector(self, e: ast.Vector, env: dict[str, str], depth: str) -> str:
