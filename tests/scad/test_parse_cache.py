@@ -28,27 +28,6 @@ vals = [for (i = [0:4]) if (i % 2 == 0) let(j = i * i) each [j, -j, -0.0, 1e300,
 """
 
 
-@pytest.fixture
-def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    folder = tmp_path / "cache"
-    monkeypatch.setenv("SOLIDGEN_CACHE_DIR", str(folder))
-    monkeypatch.delenv("SOLIDGEN_NO_CACHE", raising=False)
-    return folder
-
-
-@pytest.fixture
-def parses(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """The file names `parse` was called for (through the loader)."""
-    calls: list[str] = []
-
-    def counting(source: str, *, filename: str = "<string>"):
-        calls.append(filename)
-        return parse(source, filename=filename)
-
-    monkeypatch.setattr(loader, "parse", counting)
-    return calls
-
-
 def library(tmp_path: Path, text: str = LIBRARY) -> Path:
     path = tmp_path / "lib" / "shapes.scad"
     path.parent.mkdir(exist_ok=True)

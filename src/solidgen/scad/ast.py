@@ -11,11 +11,16 @@ constructors, slots, equality, hash, repr, ``__match_args__``, pickling and
 imported, some 100 million instructions for these 34 classes, in every process
 that reads a .scad file: `_Node` holds the methods that need no per-class code,
 each class its ``__slots__`` and ``__init__`` (slots in field order, ``pos`` last).
+
+``FunctionDef`` and ``ModuleDef`` may come from the disk parse cache with their
+parameters and body still to be read (`_Deferred`): they are read on first use,
+unseen by the code that uses them.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import threading
 from collections.abc import Callable
 from operator import attrgetter
 from typing import Any
@@ -392,7 +397,43 @@ class Block(_Node):
         _set(self, "pos", pos)
 
 
-class ModuleDef(_Node):
+class _Deferred:
+    """A definition whose `params` and `body` may be read on first use: the disk cache leaves those
+    slots empty and `_pending` holding a function that gives them (see scad.loader).
+
+    An empty slot makes reading it fall through to `__getattr__`, which fills both once and for
+    good; filled slots cost nothing, so the class, equality, hash, repr, pickling and `match`
+    of the node are those of an eager one.  One lock: two threads never build two bodies.
+    """
+
+    __slots__ = ("_pending",)
+    _reading = threading.RLock()
+
+    def __getattr__(self, name: str) -> Any:
+        if name != "body" and name != "params":
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        with self._reading:
+            if body_pending(self):  # else filled meanwhile by another thread
+                params, body = self._pending()
+                _set(self, "params", params)
+                _set(self, "body", body)
+                object.__delattr__(self, "_pending")
+        return object.__getattribute__(self, name)
+
+
+def body_pending(node: ModuleDef | FunctionDef) -> bool:
+    """Whether a definition's parameters and body are still to be read (reading either reads both)."""
+    try:
+        _PENDING(node)
+    except AttributeError:
+        return False
+    return True
+
+
+_PENDING = _Deferred.__dict__["_pending"].__get__
+
+
+class ModuleDef(_Node, _Deferred):
     __slots__ = ("name", "params", "body", "pos")
 
     def __init__(self, name: str, params: tuple[Parameter, ...], body: tuple[Statement, ...],
@@ -403,7 +444,7 @@ class ModuleDef(_Node):
         _set(self, "pos", pos)
 
 
-class FunctionDef(_Node):
+class FunctionDef(_Node, _Deferred):
     __slots__ = ("name", "params", "body", "pos")
 
     def __init__(self, name: str, params: tuple[Parameter, ...], body: Expr, *, pos: Pos = NOPOS) -> None:

@@ -9,6 +9,10 @@ folder is `$SOLIDGEN_CACHE_DIR`, else `$XDG_CACHE_HOME/solidgen/scad`, else
 `~/.cache/solidgen/scad`; `SOLIDGEN_CACHE_DIR=` (empty) or `SOLIDGEN_NO_CACHE=1`
 turns the disk cache off.  Any problem with the cache (corrupt, unreadable,
 unwritable) falls back to parsing, silently: the cache only ever saves time.
+
+A top-level definition's parameters and body are stored as their own pickle inside
+the entry and read on first use (see `_defer`): a program calls a small part of the
+~1160 functions and modules std.scad defines, which are 99% of its ~166k nodes.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import dataclasses
 import functools
 import os
 import sys
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
@@ -27,7 +32,7 @@ from solidgen.scad.utf8 import decode
 
 BUILTIN_LIBRARY = Path("/usr/share/openscad/libraries")
 
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2
 _MAGIC = b"solidgen-scad-ast\n"
 
 
@@ -131,7 +136,7 @@ def parse_file(path: Path) -> ast.File:
                      ).encode("utf-8", "surrogateescape")
     entry = folder / (hashlib.blake2b(os.fsencode(os.path.abspath(path)) + b"\0" + os.fsencode(str(path)),
                                       digest_size=16).hexdigest() + ".ast")
-    cached = _read_entry(entry, key)
+    cached = _read_entry(entry, key, (data, str(path)))
     if cached is not None:
         return cached
     tree = parse(decode(data), filename=str(path))
@@ -139,11 +144,11 @@ def parse_file(path: Path) -> ast.File:
     return tree
 
 
-def _read_entry(entry: Path, key: bytes) -> ast.File | None:
-    """The cached tree, or None when the entry is missing, stale or unreadable in any way."""
-    import gc
-    import io
+Origin = tuple[bytes, str]  # a cached file's source bytes and its name, for a deferred definition's fallback
 
+
+def _read_entry(entry: Path, key: bytes, origin: Origin) -> ast.File | None:
+    """The cached tree, or None when the entry is missing, stale or unreadable in any way."""
     try:
         data = entry.read_bytes()
         header = len(_MAGIC) + 4
@@ -152,16 +157,25 @@ def _read_entry(entry: Path, key: bytes) -> ast.File | None:
         size = int.from_bytes(data[len(_MAGIC):header], "little")
         if data[header:header + size] != key:
             return None
-        collecting = gc.isenabled()
-        gc.disable()  # an acyclic tree of ~10^5 nodes: the collector would only slow loading
-        try:
-            tree = _ast_pickling()[1](io.BytesIO(memoryview(data)[header + size:])).load()
-        finally:
-            if collecting:
-                gc.enable()
+        tree = _unpickle(memoryview(data)[header + size:], origin)
     except Exception:  # a corrupt or foreign entry is only a cache miss
         return None
     return tree if isinstance(tree, ast.File) else None
+
+
+def _unpickle(data: bytes | memoryview, origin: Origin | None) -> object:
+    """One pickle of AST nodes loaded, the cyclic collector paused (acyclic trees: it would only slow
+    loading); `origin` is that of the entry's deferred definitions, None for a definition's own pickle."""
+    import gc
+    import io
+
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _ast_pickling()[1](io.BytesIO(data), origin).load()
+    finally:
+        if collecting:
+            gc.enable()
 
 
 _unwritable: set[Path] = set()
@@ -183,7 +197,7 @@ def _write_entry(entry: Path, key: bytes, tree: ast.File) -> None:
             raise PermissionError(folder)
         buffer = io.BytesIO()
         buffer.write(_MAGIC + len(key).to_bytes(4, "little") + key)
-        _ast_pickling()[0](buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(tree)
+        _ast_pickling()[0](buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(_deferring(tree))
         atomic_write(entry, buffer.getvalue())
     except (OSError, RecursionError, pickle.PicklingError, ValueError):
         if not folder.is_dir() or not os.access(folder, os.W_OK):
@@ -232,19 +246,135 @@ def _define_node_functions() -> dict[type, object]:
 def _ast_pickling() -> tuple[type, type]:
     """(pickler, unpickler) classes of cached trees, made once, on the disk cache's first use."""
     import copyreg
+    import io
     import pickle
 
     reducers = _define_node_functions()
 
     class AstPickler(pickle.Pickler):
-        dispatch_table: ClassVar[dict] = {**copyreg.dispatch_table, **reducers}
+        dispatch_table: ClassVar[dict] = {**copyreg.dispatch_table, **reducers,
+                                          _DeferredDef: lambda deferred: deferred.reduce(dumps)}
+
+    def dumps(value: object) -> bytes:
+        buffer = io.BytesIO()
+        AstPickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(value)
+        return buffer.getvalue()
 
     class AstUnpickler(pickle.Unpickler):
-        """Loads only AST nodes (through their makers) and plain data: an entry cannot name other code."""
+        """Loads only AST nodes (through their makers) and plain data: an entry cannot name other code.
+
+        A file's own pickle may hold deferred definitions (`_defer`, given the file's `origin`);
+        a definition's own pickle may not (`origin` None).
+        """
+
+        def __init__(self, file: io.BytesIO, origin: Origin | None) -> None:
+            super().__init__(file)
+            self.origin = origin
 
         def find_class(self, module: str, name: str) -> object:
             if module == __name__ and name in _MAKERS:
                 return _MAKERS[name]
+            if module == __name__ and name == _defer.__name__ and self.origin is not None:
+                return functools.partial(_defer, self.origin)
             raise pickle.UnpicklingError(f"{module}.{name} is not part of a cached AST")
 
     return AstPickler, AstUnpickler
+
+
+# -- deferred bodies.  A top-level definition's parameters and body are pickled on their own, and
+# the node is made with those slots empty and a `_pending` reader of the bytes (ast._Deferred fills
+# them on first use).  Every function's body is deferred; a module's where the evaluator's preparing of
+# it when the file is included (Evaluator.body) would show nothing, which the evaluator then skips
+# for a body still pending: no include or use in it, no name assigned twice in one statement list.
+
+_DEFERRED_KINDS: dict[str, tuple[type, type]] = {  # kind -> (its class, the type of its body)
+    "FunctionDef": (ast.FunctionDef, ast._Node), "ModuleDef": (ast.ModuleDef, tuple)}
+
+
+class _DeferredDef:
+    """A top-level definition as it is written to an entry: its parameters and body as separate bytes."""
+
+    __slots__ = ("index", "node")
+
+    def __init__(self, index: int, node: ast.FunctionDef | ast.ModuleDef) -> None:
+        self.index = index  # its place in the file's top-level statements
+        self.node = node
+
+    def reduce(self, dumps: Callable[[object], bytes]) -> tuple[object, tuple[object, ...]]:
+        node = self.node
+        return _defer, (type(node).__name__, self.index, node.name, dumps((node.params, node.body)), node.pos)
+
+
+def _deferring(tree: ast.File) -> ast.File:
+    """`tree` to be written: its top-level definitions whose bodies are deferred wrapped as `_DeferredDef`."""
+    body = tuple(_DeferredDef(index, stmt) if _deferrable(stmt) else stmt for index, stmt in enumerate(tree.body))
+    return ast.File(tree.filename, body, pos=tree.pos)
+
+
+def _deferrable(stmt: ast.Statement) -> bool:
+    kind = type(stmt)
+    return kind is ast.FunctionDef or (kind is ast.ModuleDef and _prepares_quietly(stmt.body))
+
+
+def _prepares_quietly(body: tuple[ast.Statement, ...]) -> bool:
+    """Whether preparing a module's `body` (Evaluator.body, which recurses into every statement list
+    in it) can neither warn nor read a file: no include or use anywhere in it, and no name assigned
+    twice in one list (Blocks flattened).  Looks at more lists than the evaluator does, never fewer."""
+    lists = [body]
+    while lists:
+        assigned: set[str] = set()
+        for stmt in _flattened(lists.pop()):
+            kind = type(stmt)
+            if kind is ast.Include or kind is ast.Use:
+                return False
+            if kind is ast.Assignment:
+                if stmt.name in assigned:
+                    return False
+                assigned.add(stmt.name)
+            elif kind is ast.ModuleCall:
+                lists.append(stmt.children)
+            elif kind is ast.IfElse:
+                lists.extend(branch for branch in (stmt.then, stmt.otherwise) if branch is not None)
+            elif kind is ast.Modifier:
+                lists.append((stmt.statement,))
+            elif kind is ast.ModuleDef:
+                lists.append(stmt.body)
+    return True
+
+
+def _flattened(statements: tuple[ast.Statement, ...]) -> Iterator[ast.Statement]:
+    """The statements, those of Blocks in their place (a Block is no scope: Evaluator._flatten)."""
+    for stmt in statements:
+        if type(stmt) is ast.Block:
+            yield from _flattened(stmt.body)
+        else:
+            yield stmt
+
+
+def _defer(origin: Origin, kind: str, index: int, name: str, parts: bytes, pos: ast.Pos) -> object:
+    """A definition whose parameters and body are read from `parts` (a pickle) on first use: what a
+    `_DeferredDef` loads as."""
+    cls, body_type = _DEFERRED_KINDS[kind]
+    node = object.__new__(cls)
+    _set(node, "name", name)
+    _set(node, "pos", pos)
+    _set(node, "_pending", functools.partial(_read_parts, origin, index, parts, body_type))
+    return node
+
+
+_set = object.__setattr__  # past the nodes' frozen __setattr__
+
+
+def _read_parts(origin: Origin, index: int, parts: bytes, body_type: type) -> tuple[tuple, object]:
+    """A deferred definition's (params, body), loaded; where the bytes do not load (damage the read
+    of the entry could not see), those of the same definition in a parse of the very source the
+    entry was made from."""
+    try:
+        loaded = _unpickle(parts, None)
+    except Exception:  # any failure to load is damage: parse instead
+        loaded = None
+    if type(loaded) is tuple and len(loaded) == 2 and type(loaded[0]) is tuple and isinstance(loaded[1], body_type):
+        return loaded
+    source, filename = origin
+    fresh = parse(decode(source), filename=filename).body[index]
+    return fresh.params, fresh.body
