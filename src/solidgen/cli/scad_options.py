@@ -18,9 +18,11 @@ against that binary:
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -437,7 +439,8 @@ def run(path: Path, flags: OpenScadFlags, *, preview: bool, values: dict[str, ob
         evaluator.result.log = _openscad_log(evaluator, loader, tree, flags)
     evaluator.result.log.extend(first)
     try:
-        result = _in_big_stack(lambda: evaluator.run_file(tree))
+        with _long_lived_frozen(loader):
+            result = _in_big_stack(lambda: evaluator.run_file(tree))
     except ScadRuntimeError as err:
         return ScadRun(None, [*evaluator.result.log, err.openscad_text, *err.trace], loader, "error", tree=tree)
     except HardWarningStop as stop:
@@ -473,8 +476,34 @@ def quiet_lines(lines: list[str]) -> list[str]:
     return [line for line in lines if line.startswith("ERROR:")]
 
 
+@contextlib.contextmanager
+def _long_lived_frozen(loader) -> Iterator[None]:
+    """Keep the cyclic garbage collector off what lives through the whole run.
+
+    The modules, and each library tree the run includes (BOSL2's std.scad: ~170k nodes), live
+    until the run ends; every full collection would walk them again (measured on BOSL2's
+    test_math.scad: 1.55 s of collections, 0.59 s with them frozen; `include <std.scad>` alone,
+    whole process, 1.32 s to 0.77 s). `gc.freeze()` moves them out of the collector's sight; they
+    are handed back when the run ends, so what dies afterwards is collected as usual. A host that
+    froze objects itself is left alone.
+    """
+    import gc
+
+    if gc.get_freeze_count():
+        yield
+        return
+    gc.freeze()
+    loader.freeze_loaded = True
+    try:
+        yield
+    finally:
+        loader.freeze_loaded = False
+        gc.unfreeze()
+
+
 def _recording_loader():
-    """A Loader that remembers the files include and use read, in order (for `-d`)."""
+    """A Loader that remembers the files include and use read, in order (for `-d`), and freezes
+    each newly read tree during a run (see `_long_lived_frozen`)."""
     from solidgen.scad.loader import Loader
 
     class RecordingLoader(Loader):
@@ -483,12 +512,17 @@ def _recording_loader():
             if first:
                 self.read.append(path)
             parsed = super().load(path)
+            if first and self.freeze_loaded:
+                import gc
+
+                gc.freeze()
             if first and self.on_load is not None:
                 self.on_load(parsed)
             return parsed
 
     loader = RecordingLoader()
     loader.read = []
+    loader.freeze_loaded = False
     loader.on_load = None  # called with each newly read file's tree
     return loader
 
