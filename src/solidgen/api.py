@@ -6,29 +6,62 @@ in Python; the special variables are the keywords `fn`, `fa`, `fs`.
 
 from __future__ import annotations
 
+import importlib
+import sys
 import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from solidgen.colors import parse_color
 from solidgen.csg import nodes as N
 from solidgen.errors import GeometryWarning, InvalidArgument
-from solidgen.geom import transforms as T
 from solidgen.geom.tessellation import circle_points
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from solidgen.render.camera import Camera
     from solidgen.render.colors import ColorLike
 
 Number = float | int
 
 
+class _ImportedOnFirstUse:
+    """A module this one names but imports only when one of its attributes is first read.
+
+    The module then takes the stand-in's place among this module's globals, so later
+    calls pay nothing. The transforms (and numpy under them) load with the first
+    transform built, not with the .scad evaluator: a run that only echoes needs neither.
+    """
+
+    def __init__(self, module: str, alias: str) -> None:
+        self._module = module
+        self._alias = alias
+
+    def __getattr__(self, name: str) -> Any:
+        module = importlib.import_module(self._module)
+        globals()[self._alias] = module
+        return getattr(module, name)
+
+
+T = _ImportedOnFirstUse("solidgen.geom.transforms", "T")
+
+
+def _numpy_type(name: str) -> type | tuple[()]:
+    """numpy's type `name`, or () (an isinstance of nothing) while numpy is not loaded: no value is one then."""
+    np = sys.modules.get("numpy")
+    return () if np is None else getattr(np, name)
+
+
+def _is_number(value: object) -> bool:
+    """An int, float or numpy number."""
+    return isinstance(value, (int, float)) or isinstance(value, _numpy_type("number"))
+
+
 def _vec(value: Number | Sequence[Number], n: int, what: str) -> tuple[float, ...]:
     """A scalar repeated n times, or a vector of n numbers (missing entries from a shorter one are errors)."""
-    if isinstance(value, (int, float, np.number)):
+    if _is_number(value):
         return (float(value),) * n
     values = [float(v) for v in value]
     if len(values) != n:
@@ -73,7 +106,7 @@ def _nodes(items: Iterable[N.Node | Iterable[N.Node]]) -> tuple[N.Node, ...]:
     for item in items:
         if isinstance(item, N.Node):
             out.append(item)
-        elif isinstance(item, Iterable) and not isinstance(item, (str, bytes)):
+        elif type(item) in (tuple, list) or (isinstance(item, Iterable) and not isinstance(item, (str, bytes))):
             out.extend(_nodes(item))
         else:
             raise InvalidArgument(f"expected a solidgen node, got {type(item).__name__}")
@@ -141,10 +174,12 @@ def polyhedron(points: Sequence[Sequence[Number]], faces: Sequence[Sequence[int]
 
 
 def _base_polygon(base: int | Sequence[Sequence[Number]], r: Number) -> tuple[tuple[float, ...], ...]:
-    if isinstance(base, (int, np.integer)):
+    if isinstance(base, int) or isinstance(base, _numpy_type("integer")):
         if base < 3:
             raise InvalidArgument(f"a regular polygon needs at least 3 sides, got {base}")
         return tuple(map(tuple, circle_points(float(r), int(base))))
+    import numpy as np
+
     pts = np.asarray(base, dtype=np.float64)
     if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3:
         raise InvalidArgument("a base polygon is a list of at least 3 [x, y] points")
@@ -250,13 +285,16 @@ def _matrix_node(m: np.ndarray, nodes: tuple) -> N.Node:
 
 
 def translate(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
-    return _matrix_node(T.translation([float(x) for x in v]), nodes)
+    # written out, not through numpy: translations are the most common node of a .scad tree
+    x, y, z = ([float(c) for c in v] + [0.0, 0.0, 0.0])[:3]
+    return N.MultMatrix(matrix=((1.0, 0.0, 0.0, x), (0.0, 1.0, 0.0, y), (0.0, 0.0, 1.0, z), (0.0, 0.0, 0.0, 1.0)),
+                        children=_nodes(nodes))
 
 
 def rotate(a: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node],
            v: Sequence[Number] | None = None) -> N.Node:
     """rotate([x, y, z]) turns about X, then Y, then Z; rotate(a, v=axis) about an axis (Z by default)."""
-    if isinstance(a, (int, float, np.number)):
+    if _is_number(a):
         m = T.rotation_axis(float(a), v if v is not None else (0, 0, 1))
     else:
         m = T.rotation_euler([float(x) for x in a])
@@ -264,8 +302,10 @@ def rotate(a: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node],
 
 
 def scale(v: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
-    factors = _vec(v, 3, "scale") if isinstance(v, (int, float, np.number)) else [float(x) for x in v]
-    return _matrix_node(T.scaling(factors), nodes)
+    factors = _vec(v, 3, "scale") if _is_number(v) else [float(x) for x in v]
+    x, y, z = (list(factors) + [1.0, 1.0, 1.0])[:3]
+    return N.MultMatrix(matrix=((x, 0.0, 0.0, 0.0), (0.0, y, 0.0, 0.0), (0.0, 0.0, z, 0.0), (0.0, 0.0, 0.0, 1.0)),
+                        children=_nodes(nodes))
 
 
 def mirror(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:

@@ -209,9 +209,11 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
     if run.syntax_error is not None:
         raise run.syntax_error  # file:line:column with the line and a caret (the .echo file has openscad's words)
     scad_options.print_lines(lines)
-    from solidgen.csg.evaluate import CACHE
-
-    CACHE.clear()  # as a fresh openscad process: each render-time message is said, as often as openscad says it
+    # as a fresh openscad process: each render-time message is said, as often as openscad says it
+    # (an evaluator not loaded yet has cached nothing, and an echo-only tree needs no numpy to load it)
+    evaluate = sys.modules.get("solidgen.csg.evaluate")
+    if evaluate is not None:
+        evaluate.CACHE.clear()
     with _render_warnings_stop(flags):
         _write_scad_output(run, model, output, suffix, flags, camera=camera, width=width, height=height,
                            edges=edges, axes=axes, ray_cast=ray_cast, ascii_stl=ascii_stl)

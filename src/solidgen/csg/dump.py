@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from collections.abc import Iterable
 from dataclasses import replace
 from decimal import ROUND_HALF_UP, Context, Decimal
 from typing import Any
-
-import numpy as np
 
 from solidgen.csg import nodes as N
 from solidgen.io.source import file_timestamp
@@ -27,6 +26,10 @@ _SIX_DIGITS = Context(prec=6, rounding=ROUND_HALF_UP)
 F_MINIMUM = 0.01
 
 
+_NUMBER_TEXTS: dict[float, str] = {}  # number()'s answers: a tree repeats its numbers (0, 1, a grid's steps)
+_NUMBER_TEXTS_HELD = 1 << 16
+
+
 def number(x: float) -> str:
     """A number as an OpenSCAD 2021.01 *value* prints (double-conversion's ToPrecision(6)).
 
@@ -36,6 +39,15 @@ def number(x: float) -> str:
     dump writes polygon and polyhedron points and multmatrix this way.
     """
     x = float(x)
+    text = _NUMBER_TEXTS.get(x)  # equal floats print alike (0 and -0 both as 0)
+    if text is None:
+        text = _number_text(x)
+        if len(_NUMBER_TEXTS) < _NUMBER_TEXTS_HELD:
+            _NUMBER_TEXTS[x] = text
+    return text
+
+
+def _number_text(x: float) -> str:
     if x.is_integer() and -1e6 < x < 1e6:  # at most six digits: exactly as written (-0 as 0)
         return str(int(x))
     shortest = repr(x)  # six significant digits or fewer, positional: already its own rounding
@@ -76,17 +88,27 @@ def stream_number(x: float) -> str:
 
 
 def _format(value: Any, num) -> str:
+    kind = type(value)
+    if kind is float:
+        return num(value)
+    if kind is tuple or kind is list:
+        return "[" + ", ".join([num(v) if type(v) is float else _format(v, num) for v in value]) + "]"
     if value is None:
         return "undef"
     if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, (int, np.integer, float, np.floating)):
+    if isinstance(value, (int, float)):
         # OpenSCAD's numbers are all doubles, so integers print by the same rule.
         return num(value)
     if isinstance(value, str):
         escaped = value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
         return f'"{escaped}"'
-    if isinstance(value, (list, tuple, np.ndarray)):
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_format(v, num) for v in value) + "]"
+    np = sys.modules.get("numpy")  # a numpy value exists only once numpy is loaded: an echo-only dump needs none
+    if np is not None and isinstance(value, (np.integer, np.floating)):
+        return num(value)
+    if np is not None and isinstance(value, np.ndarray):
         return "[" + ", ".join(_format(v, num) for v in value) + "]"
     raise TypeError(f"cannot write {type(value).__name__} in a .csg dump")
 
@@ -109,6 +131,11 @@ def _special(node: Any, *, clamped: bool = False) -> str:
 
 def _args(node: N.Node, folder: str | None = None) -> str:
     """The text between the parentheses of `node`'s dump line (files named relative to `folder`)."""
+    kind = type(node)
+    if kind is N.MultMatrix:  # the two most common nodes of a .scad tree first
+        return fmt_value(node.matrix)
+    if kind is N.Group:
+        return ""
     if isinstance(node, N.Unreadable):
         return node.arguments
     if isinstance(node, N.Cube | N.Square):
@@ -128,6 +155,8 @@ def _args(node: N.Node, folder: str | None = None) -> str:
         return fmt_value(node.matrix)
     if isinstance(node, N.Color):
         # OpenSCAD keeps a colour in single precision (Color4f).
+        import numpy as np
+
         return fmt([float(np.float32(c)) for c in node.rgba])
     if isinstance(node, N.Render):
         return f"convexity = {node.convexity}"
@@ -237,8 +266,13 @@ def _geometry_as_node(node: N.Geometry) -> N.Node:
                         faces=tuple(tuple(f[::-1]) for f in mesh.faces.tolist()))
 
 
+_OWN_LEAVES = (N.Prism, N.Torus, N.Pyramid, N.Wedge, N.Geometry)  # what openscad_equivalent rewrites
+
+
 def openscad_equivalent(node: N.Node) -> N.Node:
     """The OpenSCAD node that makes the same geometry as one of solidgen's own leaves."""
+    if not isinstance(node, _OWN_LEAVES):
+        return node
     from solidgen import api
 
     if isinstance(node, N.Prism):

@@ -7,8 +7,10 @@ circle, cylinder or sphere here has the same vertices as OpenSCAD's.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 # OpenSCAD's GRID_FINE: radii below it count as zero.
 GRID_FINE = 0.00000095367431640625
@@ -197,6 +199,8 @@ def cos_degrees(x: float) -> float:
 
 def circle_points(r: float, fragments: int) -> np.ndarray:
     """The `fragments` points of an OpenSCAD circle of radius `r`, starting on +X, CCW."""
+    import numpy as np  # here: the degree trig above serves .scad functions, which need no numpy
+
     phis = [360.0 * i / fragments for i in range(fragments)]
     return np.array([[r * cos_degrees(p), r * sin_degrees(p)] for p in phis], dtype=np.float64)
 

@@ -9,18 +9,6 @@ import numpy as np
 from solidgen.geom.tessellation import cos_degrees, sin_degrees
 
 
-def translation(v: Sequence[float]) -> np.ndarray:
-    m = np.eye(4)
-    v = list(v) + [0.0] * (3 - len(v))
-    m[:3, 3] = v[:3]
-    return m
-
-
-def scaling(v: Sequence[float]) -> np.ndarray:
-    v = list(v) + [1.0] * (3 - len(v))
-    return np.diag([float(v[0]), float(v[1]), float(v[2]), 1.0])
-
-
 def rotation_euler(a: Sequence[float]) -> np.ndarray:
     """OpenSCAD's rotate([x, y, z]): about X, then Y, then Z (degrees)."""
     a = list(a) + [0.0] * (3 - len(a))

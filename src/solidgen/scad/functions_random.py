@@ -8,6 +8,7 @@ too), all calls share one stream, and each number takes two 32-bit draws
 from __future__ import annotations
 
 import math
+import sys
 import time
 from typing import TYPE_CHECKING
 
@@ -19,6 +20,9 @@ if TYPE_CHECKING:
 __all__ = ["MT19937", "rands"]
 
 _MASK = 0xFFFFFFFF
+# numpy draws in bulk (0.3 us a number against 4 us here), for more numbers than this; importing it
+# for a run that has not (an echo-only one: ~0.18 s) pays off only past about 45,000 numbers
+_BULK, _BULK_WITH_IMPORT = 64, 40_000
 _DOUBLE_MAX = 1.7976931348623157e308
 
 
@@ -144,7 +148,7 @@ def rands(call: Call) -> Value:
     rng = _stream
     if low == high:
         return (low,) * int(n)
-    if int(n) > 64:
+    if int(n) > (_BULK if "numpy" in sys.modules else _BULK_WITH_IMPORT):
         return rng.uniforms(low, high, int(n))
     return tuple(rng.uniform(low, high) for _ in range(int(n)))
 
