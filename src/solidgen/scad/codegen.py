@@ -24,6 +24,10 @@ instead, in which
   closures keep it;
 - a call in tail position of the function's own name loops (OpenSCAD's tail call
   elimination by name);
+- inside a comprehension loop, what a builtin's name resolves to and the reads of the
+  definition scope's variables are done once, before the outermost loop (neither can
+  change while the function runs); a loop over a range written in place, `[a:b]` or
+  `[a:1:b]`, goes through its values without a Range made where they are whole numbers;
 - assert()'s condition is code too; its failure (message, ERROR) is the closures'.
 
 A list comprehension evaluated at statement level (a file's or module's scope: an
@@ -49,7 +53,7 @@ from typing import TYPE_CHECKING, Any
 from solidgen.scad import ast
 from solidgen.scad import operators as ops
 from solidgen.scad.context import MISSING, LocalScope, Scope, UserFunction
-from solidgen.scad.limits import MAX_DEPTH, MAX_TAIL_CALLS
+from solidgen.scad.limits import MAX_DEPTH, MAX_RANGE, MAX_TAIL_CALLS
 from solidgen.scad.values import UNDEF, FunctionValue
 
 if TYPE_CHECKING:
@@ -59,6 +63,7 @@ GENERATE_AFTER = 3  # calls of one function definition before its Python code is
 MAX_SOURCE_LINES = 4000  # a bigger body stays with the closures (compile() time)
 _FALLBACK: Any = object()  # a call site's target: the closure of the call
 _BUILTIN: Any = object()  # a call site's target: the builtin, generated inline
+_SHORT = 16  # loops over [0:n-1] up to this long use one tuple of the values
 _FAST = frozenset(("+", "-", "*", "<", "<=", ">", ">="))
 _COMPREHENSIONS = (ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC)
 
@@ -190,6 +195,22 @@ class Generator:
         def each(out: list, inner: list, pos: ast.Pos) -> None:
             spread(ev, out, inner, pos)
 
+        iterate = ev.iterate
+        short = [tuple(map(float, range(n + 1))) for n in range(_SHORT)]
+
+        def span(make: Callable, start: Any, end: Any, pos: ast.Pos) -> Any:
+            """What a loop over `[start:end]` (or `[start:1:end]`) goes through: for whole numbers
+            in order, the values range_values gives, without the Range (make_range would neither
+            warn nor swap them)."""
+            if type(start) is float and type(end) is float and start <= end and start.is_integer() \
+                    and end.is_integer() and -2.0**31 < start and end < 2.0**31 and end - start < MAX_RANGE:
+                if start == 0.0 and end < _SHORT and math.copysign(1.0, start) == 1.0:
+                    return short[int(end)]  # [0:n-1] for small n (BOSL2's [0:1:len(p)-1]): made once
+                values = list(map(float, range(int(start), int(end) + 1)))
+                values[0] = start  # the first is begin itself (-0 stays -0)
+                return values
+            return iterate(make(start, 1.0, end), pos)
+
         def hidden(parent: Scope, name: str) -> bool:
             """Whether a variable `name` of the defining scopes holds a function (it hides the function)."""
             s: Scope | None = parent
@@ -242,7 +263,8 @@ class Generator:
         bound = LazyArgs.bound
         return {
             "_fb": run_in, "_fbe": emit_in, "_dflt": default_in, "_echo": echo_in, "_bin": binary, "_neg": minus,
-            "_each": each, "_hidden": hidden, "_resolve": resolve, "_recursion": recursion, "_tail_limit": tail_limit,
+            "_each": each, "_span": span, "_hidden": hidden, "_resolve": resolve, "_recursion": recursion,
+            "_tail_limit": tail_limit,
             "_truth": ops.is_true, "_fmod": ops.fmod, "_eq": ops.equals, "_index": index_value,
             "_member": member_value,
             "_iterate": ev.iterate, "_lazy": lambda thunks: bound(thunks, None), "_calls": ev.calls,
@@ -292,7 +314,10 @@ class _Writer:
         self.consts: dict[str, Any] = {}
         self.count = 0  # temporaries and constants named so far
         self.sites = 0  # call sites resolved at run time
-        self.floats: set[str] = set()  # atoms known to be floats (number literals)
+        self.floats: set[str] = set()  # atoms known to be floats (literals, range loop variables, arithmetic of them)
+        self.loops = 0  # comprehension loops open where code is being written
+        self.hoist_at = 0  # where in self.lines the outermost open loop begins
+        self.hoist_level = 0  # the indentation there
         self.bools: set[str] = {"True", "False"}  # atoms known to be bools (literals, !, ==, !=, && and ||)
         names = () if definition is None else compiler.parameters(definition.params).names
         if len(set(names)) != len(names) or any(name.startswith("$") for name in names):
@@ -337,6 +362,11 @@ class _Writer:
 
     def line(self, text: str) -> None:
         self.lines.append("    " * self.level + text)
+
+    def hoisted(self, text: str) -> None:
+        """A line written before the outermost open loop, run once however often the loop goes round."""
+        self.lines.insert(self.hoist_at, "    " * self.hoist_level + text)
+        self.hoist_at += 1
 
     def temp(self, prefix: str = "_t") -> str:
         self.count += 1
@@ -470,9 +500,14 @@ class _Writer:
             v = self.expr(e.value, env, depth)
             if not v.isidentifier() or v in ("True", "False"):
                 v = self.assign(v)  # a literal: subscripting one reads as a mistake to compile()
+            literal = float(e.index.value) if type(e.index) is ast.Number else math.nan
+            if literal.is_integer() and 0.0 <= literal < 2.0**31:  # a literal whole index: v[n] where v holds it
+                n = int(literal)
+                return self.assign(f"{v}[{n}] if type({v}) is tuple and len({v}) > {n} else _index({v}, {literal!r})")
             i = self.expr(e.index, env, depth)
-            return self.assign(f"{v}[int({i})] if type({i}) is float and type({v}) is tuple and {v} "
-                               f"and -1.0 < {i} < len({v}) else _index({v}, {i})")
+            # -1 < i < 0 (v[0] where v is not empty) is left to _index
+            return self.assign(f"{v}[int({i})] if type({i}) is float and type({v}) is tuple "
+                               f"and 0.0 <= {i} < len({v}) else _index({v}, {i})")
         if kind is ast.Member:
             return self.assign(f"_member({self.expr(e.value, env, depth)}, {e.name!r})")
         if kind is ast.Vector:
@@ -500,8 +535,13 @@ class _Writer:
         local = env.get(e.name)
         if local is not None:
             return local
+        closure = self.const(self.compiler(e))
+        if self.loops:  # the defining scopes' variables stay as they are while a loop runs
+            found = self.temp("_p")
+            self.hoisted(f"{found} = _pv.get({e.name!r}, _M)")
+            return self.assign(f"{found} if {found} is not _M else {closure}(_parent)")  # unknown: warns each time
         name = self.assign(f"_pv.get({e.name!r}, _M)")
-        self.line(f"if {name} is _M: {name} = {self.const(self.compiler(e))}(_parent)")
+        self.line(f"if {name} is _M: {name} = {closure}(_parent)")
         return name
 
     def bind(self, args: tuple[ast.Argument, ...], env: dict[str, str], depth: str) -> dict[str, str]:
@@ -521,6 +561,8 @@ class _Writer:
             return result
         b = self.expr(e.right, env, depth)  # OpenSCAD 2021.01 evaluates the right operand first
         a = self.expr(e.left, env, depth)
+        if a in self.floats and b in self.floats:
+            return self.float_binary(op, a, b, e.pos)
         guard = " and ".join(f"type({x}) is float" for x in (a, b) if x not in self.floats) or "True"
         general = f"_bin({op!r}, {a}, {b}, {self.const(e.pos)}, _parent)"
         if op in _FAST:
@@ -538,8 +580,28 @@ class _Writer:
             return self.assign(f"_fmod({a}, {b}) if {guard} else {general}")
         return self.assign(general)
 
+    def float_binary(self, op: str, a: str, b: str, pos: ast.Pos) -> str:
+        """`a op b` where both are known to be numbers (literals, range loop variables and what
+        arithmetic makes of them): no type test; an arithmetic result is known to be a number too."""
+        if op in ("<", "<=", ">", ">=", "==", "!="):
+            return self.boolean(f"{a} {op} {b}")
+        if op in ("+", "-", "*"):
+            result = self.assign(f"{a} {op} {b}")
+        elif op == "/":  # by zero: the operators module's inf or nan
+            result = self.assign(f"({a} / {b}) if {b} != 0.0 else _bin('/', {a}, {b}, {self.const(pos)}, _parent)")
+        elif op == "%":
+            result = self.assign(f"_fmod({a}, {b})")
+        else:
+            return self.assign(f"_bin({op!r}, {a}, {b}, {self.const(pos)}, _parent)")
+        self.floats.add(result)
+        return result
+
     def unary(self, e: ast.UnaryOp, env: dict[str, str], depth: str) -> str:
         v = self.expr(e.operand, env, depth)
+        if e.op == "-" and v in self.floats:
+            result = self.assign(f"-{v}")
+            self.floats.add(result)
+            return result
         if e.op == "-":
             return self.assign(f"-{v} if type({v}) is float else _neg({v}, {self.const(e.pos)}, _parent)")
         if e.op == "!":
@@ -583,13 +645,16 @@ class _Writer:
             inner, pos = dict(env), self.const(item.pos)
             self.compiler.ev.variable_names.update(a.name for a in item.args)  # as comprehension_scopes does
             for arg in item.args:  # several variables nest, the first outermost
-                values = self.expr(arg.value, inner, depth)
                 variable = self.temp("_v")
-                self.line(f"for {variable} in ({values} if type({values}) is tuple else _iterate({values}, {pos})):")
+                self.line(f"for {variable} in {self.loop_values(arg.value, inner, depth, pos)}:")
+                if type(arg.value) is ast.Range:
+                    self.floats.add(variable)  # a range's values are numbers
                 self.level += 1
+                self.loops += 1
                 inner[arg.name] = variable
             self.emit(item.body, inner, depth, out)
             self.level -= len(item.args)
+            self.loops -= len(item.args)
         elif kind is ast.LcIf:
             cond = self.expr(item.cond, env, depth)
             self.line(f"if {self.truth(cond)}:")
@@ -603,6 +668,13 @@ class _Writer:
                 self.level -= 1
         elif kind is ast.LcLet and _clean_let(item.args):
             self.emit(item.body, self.bind(item.args, env, depth), depth, out)
+        elif kind is ast.LcEach and not isinstance(item.body, _COMPREHENSIONS):  # each of one value
+            value = self.expr(item.body, env, depth)
+            if type(item.body) is ast.Vector:
+                self.line(f"{out}.extend({value})")
+            else:
+                self.line(f"if type({value}) is tuple: {out}.extend({value})")
+                self.line(f"else: _each({out}, [{value}], {self.const(item.pos)})")
         elif kind is ast.LcEach:
             inner_out = self.temp("_o")
             self.line(f"{inner_out} = []")
@@ -613,6 +685,21 @@ class _Writer:
             self.line(f"_fbe({emitter}, _parent, {self.scope_vars(env)}, _dyn, {depth}, {out})")
         else:
             self.line(f"{out}.append({self.expr(item, env, depth)})")
+
+    def loop_values(self, e: Any, env: dict[str, str], depth: str, pos: str) -> str:
+        """The iterable a comprehension loop over `e` goes through; the mark for hoisting set where
+        the loop is the outermost. A range written in place expands without a Range made
+        (_span: whole numbers one apart, where make_range neither warns nor swaps)."""
+        if type(e) is ast.Range and (e.step is None or type(e.step) is ast.Number and float(e.step.value) == 1.0):
+            start = self.expr(e.start, env, depth)
+            end = self.expr(e.end, env, depth)
+            values = f"_span({self.const(self.compiler.range_maker(e))}, {start}, {end}, {pos})"
+        else:
+            values = self.expr(e, env, depth)
+            values = f"({values} if type({values}) is tuple else _iterate({values}, {pos}))"
+        if self.loops == 0:
+            self.hoist_at, self.hoist_level = len(self.lines), self.level
+        return values
 
     # ------------------------------------------------------------------ calls
 
@@ -631,9 +718,20 @@ class _Writer:
         self.sites += 1
         site = self.const((name, len(e.args) - len(named), builtin, named))
         result, target = self.temp(), self.temp("_g")
-        self.line(f"{target} = _T[{k}]")
-        self.line(f"if {target} is None: {target} = _resolve(_T, {k}, {site}, _parent)")
-        self.line(f"if {target} is _FALLBACK or ({name!r} in _VN and _hidden(_parent, {name!r})):")
+        resolution = [f"{target} = _T[{k}]", f"if {target} is None: {target} = _resolve(_T, {k}, {site}, _parent)"]
+        closures = f"{target} is _FALLBACK or ({name!r} in _VN and _hidden(_parent, {name!r}))"
+        if builtin and self.loops:
+            # what a builtin's name resolves to cannot change while a loop runs: the defining scopes'
+            # functions and variables stay as they are during a call, and _VN already holds the
+            # name of every variable they have
+            flag = self.temp("_h")
+            for text in (*resolution, f"{flag} = {closures}"):
+                self.hoisted(text)
+            closures = flag
+        else:
+            for text in resolution:
+                self.line(text)
+        self.line(f"if {closures}:")
         self.line(f"    {result} = _fb({self.const(self.compiler(e))}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
         self.line("else:")
         self.level += 1

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING
 
 from solidgen.scad import utf8
@@ -137,8 +137,11 @@ def concat(call: Call) -> Value:
     return concat_values(call.all_args())
 
 
-def concat_values(values: Iterable[Value]) -> Value:
+def concat_values(values: Sequence[Value]) -> Value:
     """concat() of argument values already evaluated (it reads every argument, in order, and never warns)."""
+    if len(values) == 2 and type(values[0]) is tuple:  # concat(v, w) and concat(p, 1): one tuple made
+        first, second = values
+        return first + second if type(second) is tuple else (*first, second)
     out: list[Value] = []
     for v in values:
         if isinstance(v, tuple):
@@ -256,12 +259,28 @@ def _scan(find: Value, rows: tuple, col: int, per_match: int) -> list[int]:
     """The rows `find` matches (the row itself when col is 0, or its element `col`), in order;
     at most `per_match` of them (0: all). A number is compared without the general equals()."""
     if type(find) is not float:
-        return _find(lambda j: _matches(find, rows[j], col), len(rows), per_match)
+        if _key(find) is None:
+            return _find(lambda j: _matches(find, rows[j], col), len(rows), per_match)
+        return _scan_plain(find, rows, col, per_match)
     hits: list[int] = []
     for j, entry in enumerate(rows):
         kind = type(entry)
         if (kind is float and col == 0 and entry == find) or (
                 kind is tuple and col < len(entry) and type(entry[col]) is float and entry[col] == find):
+            hits.append(j)
+            if per_match != 0 and len(hits) >= per_match:
+                break
+    return hits
+
+
+def _scan_plain(find: Value, rows: tuple, col: int, per_match: int) -> list[int]:
+    """_scan of a `find` that has a _key (no NaN, range or function in it): whatever OpenSCAD's ==
+    finds equal to it is equal to it by Python's == too, so that test (in C) goes first and
+    equals() only confirms (Python also finds 1 == true, and a NaN equal to itself)."""
+    hits: list[int] = []
+    for j, entry in enumerate(rows):
+        if (col == 0 and entry == find and equals(find, entry)) or (
+                type(entry) is tuple and col < len(entry) and entry[col] == find and equals(find, entry[col])):
             hits.append(j)
             if per_match != 0 and len(hits) >= per_match:
                 break

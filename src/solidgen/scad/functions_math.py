@@ -105,11 +105,9 @@ def _guard(f: Callable[[float], float], overflow: float = math.inf) -> Callable[
 
 
 def _ln(x: float) -> float:
-    if x == 0.0:
-        return -math.inf
-    if x < 0.0 or math.isnan(x):
-        return math.nan
-    return math.log(x) if x != math.inf else math.inf
+    if x > 0.0:
+        return math.log(x)  # log(inf) is inf
+    return -math.inf if x == 0.0 else math.nan  # below 0 and nan: nan
 
 
 def _floor(x: float) -> float:

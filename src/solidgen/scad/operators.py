@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+from itertools import chain
 from operator import mul as _times
 
 from solidgen.scad import utf8
@@ -43,6 +44,7 @@ def _clean(value: object) -> Value:
 
 
 _FLOATS = frozenset((float,))
+_TUPLES = frozenset((tuple,))
 
 
 def _num(v: Value) -> bool:
@@ -342,6 +344,10 @@ if sys.version_info < (3, 12):
     def _dot(a: tuple, b: tuple) -> float:
         """Σ a[i]*b[i] added left to right from 0.0 (sum() of floats does just that before 3.12)."""
         return sum(map(_times, a, b))
+
+    def _dots(rows: Iterable[tuple], v: tuple) -> list[float]:
+        """[_dot(row, v) for row in rows], without a Python call per row."""
+        return [sum(map(_times, row, v)) for row in rows]
 else:  # pragma: no cover - sum() of floats is compensated from 3.12 on; OpenSCAD's is not
     def _dot(a: tuple, b: tuple) -> float:
         total = 0.0
@@ -349,17 +355,32 @@ else:  # pragma: no cover - sum() of floats is compensated from 3.12 on; OpenSCA
             total += x * y
         return total
 
+    def _dots(rows: Iterable[tuple], v: tuple) -> list[float]:
+        return [_dot(row, v) for row in rows]
+
 
 def _floats(v: tuple) -> bool:
     return _FLOATS.issuperset(map(type, v))
 
 
 def _matrix(m: tuple, width: int) -> bool:
-    """Whether every row of `m` is a tuple of `width` floats."""
-    for row in m:
-        if type(row) is not tuple or len(row) != width or not _FLOATS.issuperset(map(type, row)):
-            return False
-    return True
+    """Whether every row of `m` is a tuple of `width` floats (row types, lengths, then elements, each in C)."""
+    return (_TUPLES.issuperset(map(type, m)) and all(map(width.__eq__, map(len, m)))
+            and _FLOATS.issuperset(map(type, chain.from_iterable(m))))
+
+
+def _rows_of_floats(m: tuple) -> bool:
+    """Whether every element of `m` is a tuple of floats (of any length)."""
+    return _TUPLES.issuperset(map(type, m)) and _FLOATS.issuperset(map(type, chain.from_iterable(m)))
+
+
+def _matrix_product(a: tuple, b: tuple) -> tuple:
+    """a * b for matrices of floats that fit: each entry the row·column _dot. Tall `a` (BOSL2's point
+    lists times a transform) goes column by column, one pass over its rows per column."""
+    columns = list(zip(*b))
+    if len(a) > len(columns) > 0:
+        return tuple(zip(*[_dots(a, column) for column in columns]))
+    return tuple([tuple(_dots(columns, row)) for row in a])
 
 
 def _add(a: Value, b: Value) -> object:
@@ -380,7 +401,7 @@ def _mul_fast(a: Value, b: Value) -> object:
         if tb is float:
             if _floats(a):
                 return tuple([x * b for x in a])
-            if all(type(row) is tuple and _floats(row) for row in a):  # matrix * number, rows of any length
+            if _rows_of_floats(a):  # matrix * number, rows of any length
                 return tuple([tuple([x * b for x in row]) for row in a])
         elif tb is tuple and a and b:
             fa, fb = a[0], b[0]
@@ -389,18 +410,17 @@ def _mul_fast(a: Value, b: Value) -> object:
                     if len(a) == len(b) and _floats(a) and _floats(b):
                         return _dot(a, b)
                 elif type(fb) is tuple and len(a) == len(b) and _floats(a) and _matrix(b, len(fb)):
-                    return tuple([_dot(a, column) for column in zip(*b)])  # vector * matrix
+                    return tuple(_dots(zip(*b), a))  # vector * matrix (x*y is y*x, exactly)
             elif type(fa) is tuple:
                 if type(fb) is float:  # matrix * vector
                     if len(fa) == len(b) and _floats(b) and _matrix(a, len(b)):
-                        return tuple([_dot(row, b) for row in a])
+                        return tuple(_dots(a, b))
                 elif type(fb) is tuple and len(fa) == len(b) and _matrix(b, len(fb)) and _matrix(a, len(b)):
-                    columns = list(zip(*b))  # matrix * matrix
-                    return tuple([tuple([_dot(row, column) for column in columns]) for row in a])
+                    return _matrix_product(a, b)
     elif ta is float and tb is tuple:
         if _floats(b):
             return tuple([a * x for x in b])
-        if all(type(row) is tuple and _floats(row) for row in b):  # number * matrix
+        if _rows_of_floats(b):  # number * matrix
             return tuple([tuple([a * x for x in row]) for row in b])
     return _mul(a, b)
 
