@@ -66,9 +66,19 @@ def test_singular_matrix_removes_object_with_openscads_warning():
 
 
 def test_mixing_2d_and_3d_warns_and_keeps_the_first_kind():
-    with pytest.warns(GeometryWarning, match="Mixing 2D and 3D objects is not supported"):
+    with pytest.warns(GeometryWarning) as caught:
         s = sg.union(sg.cube(1), sg.square(5)).solid()
+    assert [str(w.message) for w in caught] == ["Mixing 2D and 3D objects is not supported",
+                                                "Ignoring 2D child object for 3D operation"]
     assert s.volume() == pytest.approx(1)
+
+
+def test_an_intersection_with_a_left_out_or_empty_operand_is_empty():
+    with pytest.warns(GeometryWarning):
+        assert sg.intersection(sg.sphere(1), sg.square(1)).solid().is_empty()
+    assert sg.intersection(sg.sphere(1), sg.group()).solid().is_empty()
+    assert sg.difference(sg.group(), sg.cube(1)).solid().is_empty()
+    assert sg.difference(sg.cube(2), sg.group(), sg.cube(1)).solid().volume() == pytest.approx(7)
 
 
 def test_resize_auto():

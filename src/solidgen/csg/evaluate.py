@@ -96,7 +96,8 @@ def evaluate(node: N.Node, *, cache: GeometryCache | None = None) -> Value:
         key = current.key
         if key in done:
             if key in said and key not in cached:  # OpenSCAD builds it again, its children cached by now
-                _say_again(*said[key], current)
+                first, messages = said[key]
+                _say_again(first, messages, current, [done[c.key] for c in current.children])
             continue
         if not expanded:
             hit = cache.get(key)
@@ -146,20 +147,38 @@ def _saying(rule: Callable, node: N.Node, operands: list[Value]) -> tuple[Value,
     return value, [(str(w.message), w.category) for w in caught if issubclass(w.category, GeometryWarning)]
 
 
-def _say_again(first: N.Node, messages: list[tuple[str, type[Warning]]], again: N.Node) -> None:
-    """The messages `first` gave, as the equal node `again` gives them: with its own place."""
-    moved = dict(zip(_placed(first), _placed(again)))
+def _say_again(first: N.Node, messages: list[tuple[str, type[Warning]]], again: N.Node,
+               operands: list[Value]) -> None:
+    """The messages `first` gave, as the equal node `again` (with these operands) gives them:
+    with its own places."""
+    moved = dict(zip(_placed(first, operands), _placed(again, operands)))
     for message, category in messages:
         warnings.warn(moved.get(message, message), category, stacklevel=3)
 
 
-def _placed(node: N.Node) -> tuple[str, ...]:
-    """The node's messages that name its place in the source (where equal nodes differ)."""
+def _placed(node: N.Node, operands: list[Value]) -> list[str]:
+    """The node's messages that name a place in the source (where equal nodes differ)."""
     if isinstance(node, N.Polygon):
-        return node.problems
+        return [problem + node.made_at() for problem in node.problems]
     if isinstance(node, N.Unreadable):
-        return (node.problem,)
-    return ()
+        return [node.problem + node.made_at()] if node.problem else []
+    return _mixed_lines(*_collected(node, operands))
+
+
+def _collected(node: N.Node, values: list[Value]) -> tuple[list[tuple[N.Node, Value]], int]:
+    """The children an operation takes, with their values (background `%` ones are none), and its
+    dimension: the first of theirs that has one (an empty group has none), as openscad 2021.01 takes them."""
+    items = [(child, value) for child, value in zip(node.children, values) if not N.is_background(child)]
+    return items, next((child.dim for child, _ in items if child.dim), 0)
+
+
+def _mixed_lines(items: list[tuple[N.Node, Value]], dim: int) -> list[str]:
+    """openscad's words for the children of the other dimension an operation leaves out: 'Mixing'
+    once, at the first that is not empty, then 'Ignoring' at each, in the order written."""
+    other = [(child, value) for child, value in items if child.dim and child.dim != dim]
+    mixing = next((child for child, value in other if not value.is_empty()), None)
+    lines = [] if mixing is None else [f"Mixing 2D and 3D objects is not supported{mixing.made_at()}"]
+    return lines + [f"Ignoring {child.dim}D child object for {dim}D operation{child.made_at()}" for child, _ in other]
 
 
 def evaluate_solid(node: N.Node) -> Solid:
@@ -183,18 +202,20 @@ def evaluate_shape(node: N.Node) -> Shape:
 # -- helpers -------------------------------------------------------------------------------
 
 
+def _operands(node: N.Node, values: list[Value]) -> tuple[int, list[Value | None]]:
+    """An operation's dimension and operands as openscad 2021.01 takes them, with its warnings: a
+    child of the other dimension is left out (None), as is an empty group (None, which empties an
+    intersection, and a difference whose first operand it is)."""
+    items, dim = _collected(node, values)
+    for line in _mixed_lines(items, dim):
+        warnings.warn(line, GeometryWarning, stacklevel=3)
+    return dim, [value if child.dim == dim else None for child, value in items]
+
+
 def _same_dim(node: N.Node, values: list[Value]) -> tuple[int, list[Value]]:
-    """The operands of the node's dimension; others are dropped with OpenSCAD's warning."""
-    dim = node.dim
-    kept = []
-    for child, value in zip(node.children, values):
-        if child.dim == 0:
-            continue
-        if child.dim != dim:
-            warnings.warn("Mixing 2D and 3D objects is not supported", GeometryWarning, stacklevel=2)
-            continue
-        kept.append(value)
-    return dim, kept
+    """The operation's dimension and the operands of that dimension (see _operands)."""
+    dim, operands = _operands(node, values)
+    return dim, [value for value in operands if value is not None]
 
 
 def _empty(dim: int) -> Value:
@@ -289,7 +310,7 @@ def _square(node: N.Square, _: list) -> Value:
 @_rule(N.Unreadable)
 def _unreadable(node: N.Unreadable, _: list) -> Value:
     if node.problem:  # OpenSCAD prints it while rendering, and goes on
-        warnings.warn(node.problem, GeometryErrorWarning, stacklevel=2)
+        warnings.warn(node.problem + node.made_at(), GeometryErrorWarning, stacklevel=2)
     return Shape() if node.dim == 2 else Solid.empty()
 
 
@@ -356,7 +377,7 @@ def _text(node: N.Text, _: list) -> Value:
 @_rule(N.Polygon)
 def _polygon(node: N.Polygon, _: list) -> Value:
     for problem in node.problems:  # OpenSCAD prints them while rendering, and goes on
-        warnings.warn(problem, GeometryWarning, stacklevel=2)
+        warnings.warn(problem + node.made_at(), GeometryWarning, stacklevel=2)
     return primitives.polygon(node.points, node.paths)
 
 
@@ -370,11 +391,12 @@ def _union(node: N.Node, values: list[Value]) -> Value:
 
 @_rule(N.Difference, N.Intersection)
 def _difference(node: N.Node, values: list[Value]) -> Value:
-    dim, kept = _same_dim(node, values)
-    if not kept:
+    dim, operands = _operands(node, values)
+    intersection = isinstance(node, N.Intersection)
+    if not operands or operands[0] is None or (intersection and None in operands):
         return _empty(dim)
-    op = "difference" if isinstance(node, N.Difference) else "intersection"
-    return (Shape if dim == 2 else Solid).boolean(kept, op)
+    kept = [value for value in operands if value is not None]
+    return (Shape if dim == 2 else Solid).boolean(kept, "intersection" if intersection else "difference")
 
 
 @_rule(N.Modifier)

@@ -8,15 +8,16 @@ numbers); `solidgen.csg.evaluate` turns nodes into geometry and
 
 from __future__ import annotations
 
+import sys
 from dataclasses import FrozenInstanceError
 from typing import TYPE_CHECKING, Any, ClassVar
-
-import numpy as np
 
 from solidgen._fields import dataclass_field
 from solidgen.csg.api_mixin import NodeAPI
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from solidgen.geom.mesh import Mesh
     from solidgen.geom.shape import Shape
     from solidgen.geom.solid import Solid
@@ -29,22 +30,26 @@ except ImportError:  # a Python without CPython's private module
 Vec = tuple[float, ...]
 
 
-_SCALARS = (float, int, bool, str, type(None))
-_set = object.__setattr__
+_SCALARS = frozenset((float, int, bool, str, type(None)))
 
 
 def _freeze(value: Any) -> Any:
     """A hashable, repr-stable form of a parameter (arrays become tuples)."""
-    if type(value) in _SCALARS:
+    kind = type(value)
+    if kind in _SCALARS:
         return value
-    if isinstance(value, np.ndarray):
-        return _freeze(value.tolist())
+    if kind is tuple and _SCALARS.issuperset(map(type, value)):
+        return value
+    if kind is tuple and all(type(row) is tuple and _SCALARS.issuperset(map(type, row)) for row in value):
+        return value  # a matrix, or points, already frozen
     if isinstance(value, (list, tuple)):
-        if type(value) is tuple and all(type(v) in _SCALARS for v in value):
-            return value
-        return tuple(_freeze(v) for v in value)
-    if isinstance(value, np.generic):
-        return value.item()
+        return tuple(map(_freeze, value))
+    np = sys.modules.get("numpy")  # without numpy loaded, no value is a numpy one: a .scad run may not load it
+    if np is not None:
+        if isinstance(value, np.ndarray):
+            return _freeze(value.tolist())
+        if isinstance(value, np.generic):
+            return value.item()
     return value
 
 
@@ -77,7 +82,7 @@ class Node(NodeAPI):
     fixed_dim: ClassVar[int | None] = None
     __match_args__: ClassVar[tuple[str, ...]] = ()
     children: tuple[Node, ...] = ()
-    key: bytes = b""  # computed: set by __post_init__, not an argument
+    key: bytes = b""  # computed when first read (Node._node_key), not an argument
     dim: int = 0      # computed
     _defaults: ClassVar[dict[str, Any]]  # the constructor's arguments and their defaults, children first
     _names: ClassVar[tuple[str, ...]]    # the node's own arguments, in declaration order
@@ -92,17 +97,20 @@ class Node(NodeAPI):
         if not arguments.keys() <= defaults.keys():
             unknown = next(name for name in arguments if name not in defaults)
             raise TypeError(f"{type(self).__name__}.__init__() got an unexpected keyword argument {unknown!r}")
-        for name, default in defaults.items():
-            _set(self, name, arguments.get(name, default))
+        fields = self.__dict__  # written directly: the node is frozen to everyone else
+        fields.update(defaults)
+        fields.update(arguments)
         self.__post_init__()
 
     def __post_init__(self) -> None:
+        fields = self.__dict__
         for name in self._names:
-            _set(self, name, _freeze(getattr(self, name)))
-        _set(self, "children", tuple(self.children))
-        self._set_key()
-        dim = self.fixed_dim if self.fixed_dim is not None else self._children_dim()
-        _set(self, "dim", dim)
+            value = fields[name]
+            if type(value) not in _SCALARS:
+                fields[name] = _freeze(value)
+        if type(self.children) is not tuple:
+            fields["children"] = tuple(self.children)
+        fields["dim"] = self.fixed_dim if self.fixed_dim is not None else self._children_dim()
 
     def __repr__(self) -> str:
         shown = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._defaults)
@@ -121,14 +129,34 @@ class Node(NodeAPI):
     def _key_material(self) -> bytes:
         return repr(self.params()).encode()
 
-    def _set_key(self) -> None:
-        # Computed once at construction from the children's keys: no recursion on deep trees.
-        h = blake2b(digest_size=20)
-        h.update(self.name.encode())
-        h.update(self._key_material())
-        for child in self.children:
-            h.update(child.key)
-        _set(self, "key", h.digest())
+    def _node_key(self) -> bytes:
+        """The content digest: made when first asked for (a tree only dumped as .csg never needs one),
+        children first, without recursion (trees may be deeper than Python's stack)."""
+        known = self.__dict__.get("_key")
+        if known is not None:
+            return known
+        stack = [self]
+        while stack:
+            node = stack[-1]
+            missing = [child for child in node.children if "_key" not in child.__dict__]
+            if missing:
+                stack.extend(missing)
+                continue
+            stack.pop()
+            if "_key" not in node.__dict__:
+                h = blake2b(digest_size=20)
+                h.update(node.name.encode())
+                h.update(node._key_material())
+                for child in node.children:
+                    h.update(child.__dict__["_key"])
+                node.__dict__["_key"] = h.digest()
+        return self.__dict__["_key"]
+
+    def made_at(self) -> str:
+        """Where the .scad source made this node, as messages name it (" in file f.scad, line 3"), or
+        "". Not part of the node's value: equal nodes made at two places are equal."""
+        place = self.__dict__.get("_made_at")
+        return "" if place is None else place()
 
     def __hash__(self) -> int:
         return hash(self.key)
@@ -142,6 +170,22 @@ class Node(NodeAPI):
 
 
 _COMPUTED = ("key", "dim")
+
+
+def is_background(node: Node) -> bool:
+    """Whether the node is marked `%` (directly or under `#`): shown in a preview, no part of the model."""
+    while isinstance(node, Modifier):
+        if node.kind == "%":
+            return True
+        node = node.children[0]
+    return False
+
+
+def made_at(node: Node, place: Callable[[], str]) -> Node:
+    """`node`, told where the source made it (`place()` gives the text, made only when a message
+    needs it), unless it was told before."""
+    node.__dict__.setdefault("_made_at", place)
+    return node
 
 
 def _record_fields(cls: type[Node]) -> None:
@@ -163,6 +207,8 @@ def _record_fields(cls: type[Node]) -> None:
 
 
 _record_fields(Node)
+# `key` stays a computed field for dataclasses.fields(); reading it makes it (see Node._node_key)
+Node.key = property(Node._node_key, doc="The node's content digest: equal digests, equal subtrees.")
 
 
 # -- 3D primitives ----------------------------------------------------------------------
@@ -253,7 +299,6 @@ class Geometry(Node):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "children", ())
-        self._set_key()
         object.__setattr__(self, "dim", self.dimension)
 
     def _key_material(self) -> bytes:
@@ -266,6 +311,8 @@ class Geometry(Node):
 
 def _geometry_digest(value: Solid | Shape | Mesh) -> bytes:
     """Content digest of finished geometry, so equal imports share a cache entry."""
+    import numpy as np  # loaded already: finished geometry is made of numpy arrays
+
     h = blake2b(digest_size=20)
     if hasattr(value, "manifold"):
         mesh = value.manifold.to_mesh64()
@@ -354,14 +401,10 @@ class Unreadable(Node):
     primitive: str = "polygon"
     arguments: str = ""
     dimension: int = 2
-    problem: str = ""  # OpenSCAD's ERROR on rendering it, with its place ("" for none)
+    problem: str = ""  # OpenSCAD's ERROR on rendering it ("" for none; its place added: made_at)
 
     def _children_dim(self) -> int:
         return self.dimension
-
-    def _key_material(self) -> bytes:
-        # not the problem's place: OpenSCAD caches geometry by dump text, so it says it once
-        return repr((self.primitive, self.arguments, self.dimension)).encode()
 
 
 class Polygon(Node):
@@ -370,12 +413,8 @@ class Polygon(Node):
     paths: tuple[tuple[int, ...], ...] | None = None
     convexity: int = 1
     written: str = ""  # paths as the .scad call gave them, for the dump ("": the paths above)
-    problems: tuple[str, ...] = ()  # OpenSCAD's WARNINGs on rendering it, with their places
+    problems: tuple[str, ...] = ()  # OpenSCAD's WARNINGs on rendering it (its place added: made_at)
     fixed_dim = 2
-
-    def _key_material(self) -> bytes:
-        # not the problems' places: OpenSCAD caches geometry by dump text, so it says them once
-        return repr((self.points, self.paths, self.convexity, self.written)).encode()
 
 
 class Text(Node):
@@ -414,7 +453,8 @@ class Difference(Node):
     name: ClassVar[str] = "difference"
 
     def _children_dim(self) -> int:
-        return self.children[0].dim if self.children else 0
+        first = next((child for child in self.children if not is_background(child)), None)
+        return 0 if first is None else first.dim
 
 
 class Intersection(Node):

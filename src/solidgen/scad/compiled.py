@@ -169,14 +169,15 @@ def index_value(value: Value, i: Value) -> Value:
 
 
 def spread(ev: Expressions, out: list, inner: list, pos: ast.Pos) -> None:
-    """Append what `each` makes of the values in `inner`: a vector's, string's or range's elements, else the value."""
+    """Append what `each` makes of the values in `inner`: a vector's, string's or range's elements,
+    nothing of undef, else the value."""
     for value in inner:
         kind = type(value)
         if kind is tuple:
             out.extend(value)
         elif kind is str or kind is Range:
             out.extend(ev.iterate(value, pos))
-        else:
+        elif value is not UNDEF:
             out.append(value)
 
 
@@ -879,24 +880,11 @@ class Compiler:
                 return frame
         if site.simple:
             return self.bind_values(params, site.values(caller), site, caller, parent, quiet)
-        positional: list[Value] = []
-        named: dict[str, Value] = {}
-        for name, argument in site.ordered:
-            value = argument(caller)
-            if name is None:
-                positional.append(value)
-            else:
-                if name in named and not quiet:
-                    ev.warn(f"argument {name} supplied more than once", site.pos)
-                named[name] = value
-        if len(positional) > params.count and not quiet:
-            ev.warn("Too many unnamed arguments supplied", site.pos, ev.library_dir(caller))
+        positional, named = ev.resolve_arguments(((name, argument(caller)) for name, argument in site.ordered),
+                                                 params.names, site.pos, quiet, caller)
         variables = dict(zip(params.names, positional))
         frame = LocalScope(parent, variables, caller)
-        for name, value in named.items():
-            if name not in params.nameset and not name.startswith("$") and not quiet:
-                ev.warn(f"variable {name} not specified as parameter", site.pos, ev.library_dir(caller))
-            variables[name] = value
+        variables.update(named)
         for name, default in params.pairs:
             if name not in variables:
                 variables[name] = UNDEF if default is None else default(parent)

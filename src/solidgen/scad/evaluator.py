@@ -9,10 +9,12 @@ here; expressions in `expressions.py`.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import sys
 import threading
+import warnings
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -23,7 +25,7 @@ from solidgen.csg import nodes as N
 from solidgen.scad import ast
 from solidgen.scad.context import MISSING, SPECIAL_DEFAULTS, Scope, UserFunction, UserModule
 from solidgen.scad.errors import ScadSyntaxError
-from solidgen.scad.expressions import Expressions
+from solidgen.scad.expressions import Expressions, message_place
 from solidgen.scad.loader import Loader, read_source
 from solidgen.scad.messages import MessageLog
 from solidgen.scad.modules import BUILTIN_MODULES, PRIMITIVES, BuiltinCall, instantiate
@@ -99,6 +101,10 @@ class Evaluator(Expressions):
         self._one_child: list[N.Node] | None = None  # the last single child children(i) handed back
         self.check_parameter_ranges = False  # openscad's --check-parameter-ranges (set by the CLI)
         self._libraries: dict[Path, bool] = {}  # used files read: whether each parses
+        self._literal_overwrites: dict[int, tuple] = {}  # id(module definition) -> (it, assignments)
+        self.module_names: set[str] = set()  # every name some scope defines a module by (see define)
+        self._builtin_sites: dict[int, tuple] = {}  # id(builtin module call) -> _builtin_site()
+        self._caught: list | None = None  # the Python warnings recorded while run_file runs
 
     # ------------------------------------------------------------------ bodies
 
@@ -127,10 +133,11 @@ class Evaluator(Expressions):
                 made.functions.append(stmt)
             elif isinstance(stmt, ast.ModuleDef):
                 made.modules.append(stmt)
-                self.body(stmt.body, directory)
+                if not ast.body_pending(stmt):  # the loader defers only bodies whose preparing shows nothing
+                    self.body(stmt.body, directory)
             elif isinstance(stmt, ast.Use):
                 # relative to the file the `use` is written in (an included file's own folder)
-                found = self._resolve(stmt.path, stmt.pos, self.directory_of(stmt.pos) or directory, "library")
+                found = self._resolve(stmt.path, stmt.pos, self.call_directory(stmt.pos) or directory, "library")
                 if stmt.path.lower().endswith((".ttf", ".otf")):
                     # a font for text(), not a library: OpenSCAD registers it (text() here finds
                     # installed fonts only) and reads nothing from it
@@ -214,10 +221,6 @@ class Evaluator(Expressions):
             self.warn(f"Can't open {what} '{name}'.", None)
         return path
 
-    def directory_of(self, pos: ast.Pos) -> Path | None:
-        path = Path(pos[0])
-        return path.parent if path.is_absolute() else self.main_dir
-
     def run_body(self, statements: tuple, scope: Scope, directory: Path | None,
                  defines: dict[str, Value] | None = None) -> list[N.Node]:
         """Define, assign, then instantiate: one scope's statements in OpenSCAD's order."""
@@ -251,6 +254,7 @@ class Evaluator(Expressions):
             self.function_names.add(f.name)  # calls of other names skip the search for a user function
         for m in body.modules:
             scope.modules[m.name] = UserModule(m, scope)
+            self.module_names.add(m.name)  # instantiations of other names skip the search for a user module
 
     def used_scope(self, path: Path) -> Scope:
         """A used file's own scope: its definitions, and its assignments evaluated there."""
@@ -276,7 +280,8 @@ class Evaluator(Expressions):
                 branch = stmt.then if self._ops.is_true(self.expr(stmt.cond, scope)) else stmt.otherwise
                 if branch is None:
                     return []  # a false `if` without `else` makes no node at all
-                return [api.group(self.run_body(branch, Scope(parent=scope), self.directory_of(stmt.pos)))]
+                return [N.made_at(api.group(self.run_body(branch, Scope(parent=scope), self.call_directory(stmt.pos))),
+                                  functools.partial(message_place, stmt.pos, self.main_dir))]
             finally:
                 self.calls.pop()
         if isinstance(stmt, ast.Modifier):
@@ -289,76 +294,106 @@ class Evaluator(Expressions):
                 elif stmt is not self._root_statement:
                     self.warn("More than one Root Modifier (!)", stmt.pos)
             elif nodes is not self._one_child:  # OpenSCAD drops a mark on children(i): the node is the child's
-                nodes = [N.Modifier(kind=stmt.op, children=(node,)) for node in nodes]
+                nodes = [N.made_at(N.Modifier(kind=stmt.op, children=(node,)), node.made_at) for node in nodes]
             return nodes
         return []
 
     def module_call(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         self.calls.append((call.name, call.pos))
         try:
-            return self._module_call(call, scope)
+            nodes = self._module_call(call, scope)
         finally:
             self.calls.pop()
+        if nodes:  # render-time messages name it (a child handed back as it is keeps its own)
+            place = functools.partial(message_place, call.pos, self.main_dir)  # picklable, as the nodes are
+            for node in nodes:
+                N.made_at(node, place)
+        return nodes
 
     def _module_call(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
-        user = scope.module(call.name)
+        user = scope.module(call.name) if call.name in self.module_names else None
         if user is not None:
             return self.user_module(user, call, scope)
         if call.name in _CONTROL:
             return self.control(call, scope)
         if call.name in BUILTIN_MODULES:
-            args, kwargs = self.arguments(call.args, scope, call.pos)
-            self.stack.append(call.name)
-            try:
-                inner = Scope(parent=scope, vars={k: v for k, v in kwargs.items() if k.startswith("$")})
-                if call.name in PRIMITIVES and call.children:
-                    # OpenSCAD warns and never instantiates a primitive's children
-                    self.warn(f"module {call.name}() does not support child modules", call.pos)
-                log, mark = self.result.log, len(self.result.log)
-                children = ([] if call.name in PRIMITIVES
-                            else self.run_body(call.children, inner, self.directory_of(call.pos)))
-                # OpenSCAD reads a builtin's parameters (and warns of them) before its children run
-                later = log[mark:]
-                del log[mark:]
-                node = instantiate(BuiltinCall(call.name, args, kwargs, tuple(children), inner.special,
-                                               self.warner(call.pos), self._fmt.echo_repr,
-                                               warn_args=self.local_warner(call.pos, scope),
-                                               deprecate=self.deprecate, directory=self.directory_of(call.pos),
-                                               document_root=self.main_dir,
-                                               check_ranges=self.check_parameter_ranges, line=call.pos[1],
-                                               place=lambda: self.where(call.pos),
-                                               note=self.result.log.append,
-                                               deprecate_here=lambda message: self.deprecate(message, call.pos)))
-                log.extend(later)
-            finally:
-                self.stack.pop()
-            return [] if node is None else [node]
+            return self.builtin_module(call, scope)
         self.warn(f"Ignoring unknown module '{call.name}'", call.pos)
         return []
+
+    def builtin_module(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
+        """A builtin module's node: its arguments read (and warned of) before its children run, as
+        OpenSCAD reads them."""
+        args, kwargs = self.arguments(call.args, scope, call.pos)
+        site = self._builtin_sites.get(id(call))
+        if site is None:
+            site = self._builtin_sites[id(call)] = self._builtin_site(call)
+        _, warn, deprecate_here, directory, written = site
+        self.stack.append(call.name)
+        try:
+            inner = Scope(parent=scope, vars={k: v for k, v in kwargs.items() if k[0] == "$"} if kwargs else None)
+            log, later = self.result.log, None
+            if call.name in PRIMITIVES:
+                children = ()
+                if call.children:  # OpenSCAD warns and never instantiates a primitive's children
+                    self.warn(f"module {call.name}() does not support child modules", call.pos)
+            else:
+                mark = len(log)
+                children = tuple(self.run_body(call.children, inner, directory))
+                later = log[mark:]  # the children's messages come after the builtin's own
+                del log[mark:]
+            node = instantiate(self._caught, BuiltinCall(call.name, args, kwargs, children, inner.special, warn,
+                                           self._fmt.echo_repr,
+                                           warn_args=self.local_warner(call.pos, scope) if self.libraries else warn,
+                                           deprecate=self.deprecate, directory=directory,
+                                           document_root=self.main_dir, check_ranges=self.check_parameter_ranges,
+                                           line=call.pos[1], note=self.result.log.append,
+                                           deprecate_here=deprecate_here, written=written))
+            if later:
+                log.extend(later)
+        finally:
+            self.stack.pop()
+        return [] if node is None else [node]
+
+    def _builtin_site(self, call: ast.ModuleCall) -> tuple:
+        """What a builtin instantiation needs of its place, made once per call site: (the call, kept
+        alive for its id; warn; deprecate_here; its file's folder; its argument names as written)."""
+        pos = call.pos
+        return (call, self.warner(pos), lambda message: self.deprecate(message, pos),
+                self.call_directory(pos), tuple(arg.name for arg in call.args))
 
     def user_module(self, user: UserModule, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         definition = user.definition
         frame = Scope(parent=user.scope, caller=scope, children=(call.children, scope, call.pos))
         self.bind(definition.params, call.args, scope, frame, call.pos)
-        child_body = self.body(call.children, self.directory_of(call.pos))
+        child_body = self.body(call.children, self.call_directory(call.pos))
         frame.vars["$children"] = float(len(child_body.instances))
-        params = {p[0] if isinstance(p, tuple) else p.name for p in definition.params}
-        for stmt in self.body(definition.body, self.directory_of(definition.pos)).assignments:
-            if stmt.name in params and _is_literal(stmt.value):
-                self.warn(f"Module {definition.name}: Parameter {stmt.name} is overwritten with a literal", stmt.pos)
+        for stmt in self._overwritten_parameters(definition):
+            self.warn(f"Module {definition.name}: Parameter {stmt.name} is overwritten with a literal", stmt.pos)
         self.enter("module", definition.name, definition.pos)
         self.stack.append(call.name)
         try:
-            nodes = self.run_body(definition.body, frame, self.directory_of(definition.pos))
+            nodes = self.run_body(definition.body, frame, self.call_directory(definition.pos))
         finally:
             self.stack.pop()
             self.depth -= 1
         return [api.group(nodes)]
 
+    def _overwritten_parameters(self, definition: ast.ModuleDef) -> tuple[ast.Assignment, ...]:
+        """The module body's assignments of a literal to one of its parameters (OpenSCAD warns of each
+        at every instantiation), found once per definition."""
+        found = self._literal_overwrites.get(id(definition))
+        if found is None:
+            params = {p[0] if isinstance(p, tuple) else p.name for p in definition.params}
+            found = self._literal_overwrites[id(definition)] = (definition, tuple(
+                stmt for stmt in self.body(definition.body, self.call_directory(definition.pos)).assignments
+                if stmt.name in params and _is_literal(stmt.value)))
+        return found[1]
+
     # ------------------------------------------------------------------ control modules
 
     def control(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
-        name, directory = call.name, self.directory_of(call.pos)
+        name, directory = call.name, self.call_directory(call.pos)
         if name == "children":
             return self.children(call, scope)
         if name == "child":
@@ -406,7 +441,7 @@ class Evaluator(Expressions):
                 self._child_index(call, scope)
             return []
         statements, site, _ = frame.children
-        body = self.body(statements, self.directory_of(call.pos))
+        body = self.body(statements, self.call_directory(call.pos))
         count = len(body.instances)
         args, _ = self.arguments(call.args, scope)
         inner = Scope(parent=site, caller=scope)
@@ -465,8 +500,18 @@ class Evaluator(Expressions):
                                              **specials})
         top = Scope(parent=self.root_scope)
         directory = self.main_dir
-        self.body(tree.body, directory)
-        nodes = self.run_body(tree.body, top, directory, defines=self.defines)
+        # one record of Python warnings for the whole run, not one per builtin instantiation (see
+        # modules.instantiate: each builtin's own become its WARNING lines); any others are given on after
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            self._caught = caught
+            try:
+                self.body(tree.body, directory)
+                nodes = self.run_body(tree.body, top, directory, defines=self.defines)
+            finally:
+                self._caught = None
+        for item in caught:
+            warnings.warn_explicit(item.message, item.category, item.filename, item.lineno)
         self.result.nodes = self.root_nodes if self.root_nodes is not None else nodes
         self.result.main_dir = self.main_dir
         self.check_viewport(top)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +40,24 @@ def _ops() -> Any:
 def _format() -> Any:
     from solidgen.scad import format as fmt
     return fmt
+
+
+def message_place(pos: ast.Pos | None, root: Path | None) -> str:
+    """The place OpenSCAD's messages name: " in file f.scad, line 3" (the file relative to `root`), or ""."""
+    if pos is None or not pos[1]:
+        return ""
+    return f" in file {display(pos[0], root)}, line {pos[1]}"
+
+
+def display(filename: str, root: Path | None) -> str:
+    """A file as OpenSCAD names it in messages: relative to `root` where it is absolute."""
+    path = Path(filename)
+    if root is None or not path.is_absolute():
+        return filename
+    try:
+        return os.path.relpath(path, root)
+    except ValueError:
+        return filename
 
 
 class Expressions:
@@ -71,20 +89,11 @@ class Expressions:
     # ------------------------------------------------------------------ messages
 
     def where(self, pos: ast.Pos | None, root: Path | None = None) -> str:
-        if pos is None or not pos[1]:
-            return ""
-        return f" in file {self.display(pos[0], root)}, line {pos[1]}"
+        return message_place(pos, self.main_dir if root is None else root)
 
     def display(self, filename: str, root: Path | None = None) -> str:
         """A file as OpenSCAD names it in messages: relative to `root` (default: the main file's folder)."""
-        path = Path(filename)
-        root = self.main_dir if root is None else root
-        if root is None or not path.is_absolute():
-            return filename
-        try:
-            return os.path.relpath(path, root)
-        except ValueError:
-            return filename
+        return display(filename, self.main_dir if root is None else root)
 
     def warn(self, message: str, pos: ast.Pos | None, root: Path | None = None) -> None:
         self.result.log.append(f"WARNING: {message}{self.where(pos, root)}")
@@ -160,33 +169,52 @@ class Expressions:
                 named[arg.name] = value
         return positional, named
 
+    def resolve_arguments(self, pairs: Iterable[tuple[str | None, Value]], names: tuple[str, ...],
+                          pos: ast.Pos, quiet: bool, caller: Scope) -> tuple[list[Value], dict[str, Value]]:
+        """A user call's (name or None, value) arguments, in the order written, as OpenSCAD 2021.01
+        resolves them against the parameter `names`: a positional argument takes the next
+        parameter, a named one its name, the later winning. Its warnings (none where `quiet`)
+        come in the same order: surplus positional arguments (once), a name that is no parameter,
+        a name already given, by name or by position. Returns the positional values and the
+        named ones still standing."""
+        positional: list[Value] = []
+        named: dict[str, Value] = {}
+        for name, value in pairs:
+            if name is None:
+                positional.append(value)
+                if len(positional) <= len(names):
+                    named.pop(names[len(positional) - 1], None)
+                elif len(positional) == len(names) + 1 and not quiet:
+                    self.warn("Too many unnamed arguments supplied", pos, self.library_dir(caller))
+                continue
+            if not quiet:
+                if name not in names and name[0] != "$":
+                    self.warn(f"variable {name} not specified as parameter", pos, self.library_dir(caller))
+                if name in named or name in names[:len(positional)]:
+                    self.warn(f"argument {name} supplied more than once", pos)
+            named[name] = value
+        return positional, named
+
     def bind(self, params: tuple, args: tuple[ast.Argument, ...], caller: Scope, frame: Scope,
              pos: ast.Pos, quiet: bool = False) -> None:
         """Bind call arguments to parameters in `frame` as OpenSCAD does, with its warnings
         (none where `quiet`: a tail call bound before)."""
-        positional, named = self.arguments(args, caller, None if quiet else pos)
         spec = self._param_specs.get(id(params))
         if spec is None:  # (params kept alive, names, (name, default) pairs), once per definition
             pairs = tuple((p if isinstance(p, tuple) else (p.name, p.default)) for p in params)
             spec = self._param_specs[id(params)] = (params, tuple(name for name, _ in pairs), pairs)
             self.variable_names.update(spec[1])
+        names = spec[1]
+        positional, named = self.resolve_arguments(((arg.name, self.expr(arg.value, caller)) for arg in args),
+                                                   names, pos, quiet, caller)
         if named:
             self.variable_names.update(named)
-        names = spec[1]
-        root = None
-        if self.libraries:
-            root = self.library_dir(caller)
-            if frame.parent is not None:
-                self.enter_library(frame, frame.parent, caller)
-        if len(positional) > len(names) and not quiet:
-            self.warn("Too many unnamed arguments supplied", pos, root)
+        if self.libraries and frame.parent is not None:
+            self.enter_library(frame, frame.parent, caller)
         frame_vars = frame.vars
         for name, value in zip(names, positional):
             frame_vars[name] = value
-        for name, value in named.items():
-            if name not in names and not name.startswith("$") and not quiet:
-                self.warn(f"variable {name} not specified as parameter", pos, root)
-            frame_vars[name] = value
+        frame_vars.update(named)
         home = frame.parent if frame.parent is not None else frame  # defaults see the definition's scope
         for name, default in spec[2]:
             if name not in frame_vars:

@@ -41,23 +41,42 @@ class BuiltinCall:
     document_root: Path | None = None  # the main file's folder: where OpenSCAD looks for a file next
     check_ranges: bool = False  # --check-parameter-ranges: warn of sizes and radii out of range
     line: int = 0  # the call's line (OpenSCAD names it when an imported file is missing)
-    place: Callable[[], str] = field(default=lambda: "")  # where messages place it: " in file f.scad, line 3"
+    # the argument names in the order written (None: positional); None: positional ones, then `kwargs`
+    written: tuple[str | None, ...] | None = None
 
     def bind(self, *names: str, also: tuple[str, ...] = ()) -> dict[str, Value]:
-        """Positional arguments to `names` in order, then named ones ($ names left out).
+        """The arguments bound to parameters as OpenSCAD 2021.01 binds them ($ names left out).
 
-        As OpenSCAD, warns of surplus positional arguments and of names neither in
-        `names` nor in `also` (the parameters that are named only).
+        In the order written, a positional argument takes the next of `names` and a named one its
+        name, the later winning: `cube(1, size=2)` is size 2, `cube(size=2, 1)` size 1. As
+        OpenSCAD, warns of surplus positional arguments, of names neither in `names` nor in `also`
+        (the parameters that are named only), and of a name given after a positional argument
+        took it ("supplied more than once"; one named twice is warned of as the arguments are read).
         """
         warn = self.warn_args or self.warn
-        if len(self.args) > len(names):
-            warn("Too many unnamed arguments supplied")
-        bound: dict[str, Value] = dict(zip(names, self.args))
-        for key, value in self.kwargs.items():
-            if not key.startswith("$"):
-                if key not in names and key not in also:
-                    warn(f"variable {key} not specified as parameter")
-                bound[key] = value
+        written = self.written
+        if written is None:
+            written = (None,) * len(self.args) + tuple(self.kwargs)
+        bound: dict[str, Value] = {}
+        by_position: set[str] = set()  # parameters a positional argument holds now
+        named: set[str] = set()
+        index = 0
+        for name in written:
+            if name is None:
+                if index < len(names):
+                    bound[names[index]] = self.args[index]
+                    by_position.add(names[index])
+                elif index == len(names):
+                    warn("Too many unnamed arguments supplied")
+                index += 1
+            elif name[0] != "$":
+                if name not in names and name not in also:
+                    warn(f"variable {name} not specified as parameter")
+                if name in by_position and name not in named:
+                    warn(f"argument {name} supplied more than once")
+                named.add(name)
+                by_position.discard(name)
+                bound[name] = self.kwargs[name]
         self.params = bound
         return bound
 
@@ -250,7 +269,7 @@ def _unconvertible_point(call: BuiltinCall, points: Value) -> str:
         return ""
     for i, q in enumerate(points):
         if not (isinstance(q, tuple) and len(q) == 2 and all(type(x) is float and math.isfinite(x) for x in q)):
-            return f"Unable to convert points[{i}] = {call.show(q)} to a vec2 of numbers{call.place()}"
+            return f"Unable to convert points[{i}] = {call.show(q)} to a vec2 of numbers"
     return ""
 
 
@@ -266,7 +285,7 @@ def polygon(call: BuiltinCall) -> N.Node | None:
             f"points = {call.show(p.get('points', UNDEF))}, paths = {call.show(p.get('paths', UNDEF))}, "
             f"convexity = {convexity}"), problem=_unconvertible_point(call, p.get("points", UNDEF)))
     written = p.get("paths", UNDEF)
-    paths, problems = _polygon_paths(written, len(points), call.place())
+    paths, problems = _polygon_paths(written, len(points))
     return N.Polygon(points=points, paths=paths, convexity=convexity, written=call.show(written),
                      problems=problems)
 
@@ -282,7 +301,7 @@ def _point_index(value: Value) -> int:
     return int(value) % 2**32
 
 
-def _polygon_paths(value: Value, count: int, place: str) -> tuple[tuple[tuple[int, ...], ...], tuple[str, ...]]:
+def _polygon_paths(value: Value, count: int) -> tuple[tuple[tuple[int, ...], ...], tuple[str, ...]]:
     """The outlines OpenSCAD 2021.01 makes of polygon()'s `paths` among `count` points, and the
     WARNINGs it prints while rendering for indices past the points (those are left out).
 
@@ -297,7 +316,7 @@ def _polygon_paths(value: Value, count: int, place: str) -> tuple[tuple[tuple[in
             if k < count:
                 outline.append(k)
             else:
-                problems.append(f"Point index {k} is out of bounds (from paths[{i}][{j}]){place}")
+                problems.append(f"Point index {k} is out of bounds (from paths[{i}][{j}])")
         outlines.append(tuple(outline))
     return tuple(outlines), tuple(problems)
 
@@ -605,16 +624,24 @@ BUILTIN_MODULES.update({
 BUILTIN_MODULES.update({name: lazy_module(target) for name, target in EXTENSION_MODULES.items()})
 
 
-def instantiate(call: BuiltinCall) -> N.Node | None:
-    """The node a builtin module call makes (None: nothing); kernel-level complaints become warnings."""
-    make = BUILTIN_MODULES[call.name]
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            node = make(call)
-        except (SolidgenError, ValueError, TypeError, OverflowError) as error:
-            call.warn(f"{call.name}(): {error}")
-            node = None
-    for item in caught:
+def instantiate(caught: list | None, call: BuiltinCall) -> N.Node | None:
+    """The node a builtin module call makes (None: nothing); kernel-level complaints become warnings.
+
+    `caught` is the list of a `warnings.catch_warnings(record=True)` (with the "always" filter)
+    around the caller's whole run, where the warnings this call adds are taken from; None: this
+    call records its own.
+    """
+    if caught is None:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            return instantiate(caught, call)
+    mark = len(caught)
+    try:
+        node = BUILTIN_MODULES[call.name](call)
+    except (SolidgenError, ValueError, TypeError, OverflowError) as error:
+        call.warn(f"{call.name}(): {error}")
+        node = None
+    for item in caught[mark:]:
         call.warn(str(item.message))
+    del caught[mark:]
     return node
