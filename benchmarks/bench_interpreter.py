@@ -18,7 +18,8 @@ comprehensions over 10^5 and 10^6 elements (let/if/each; nested ranges, as opens
 (str/concat), a quicksort of 10^4 numbers, loading BOSL2 (`include <std.scad>`),
 BOSL2's own test suite (its tests/test_*.scad, each run from the BOSL2 folder the
 way BOSL2's scripts/run_tests.sh runs them: a file passes when the process exits
-0 and prints no ECHO/WARNING/ERROR line), and an 8x8 sphere union to STL.
+0 and prints no ECHO/WARNING/ERROR line), 10^4 user-module instances dumped as a .csg
+tree (openscad and solidgen only: the peers write no dump), and an 8x8 sphere union to STL.
 
 Checks (the exit status): every tool's message lines equal openscad's (or, without
 openscad, the C++ peer's), test file by test file for the suite; for geometry the
@@ -161,6 +162,14 @@ def bosl2_std_source(bosl2: Path) -> str:
     return f'include <{bosl2 / "std.scad"}>\necho(bosl_version_str(), len(rot([10, 20, 30])));\n'
 
 
+def module_instances_source(n: int) -> str:
+    """n x n instantiations of a two-level user module (if, translate, cylinder or cube): the tree walk."""
+    return f"""module peg(h) {{ if (h > 0) translate([0, 0, h]) cylinder(r=1, h=h); else cube(1); }}
+module row(j) {{ for (i = [0:{n - 1}]) translate([i * 3, j * 3, 0]) peg(i % 5); }}
+for (j = [0:{n - 1}]) row(j);
+"""
+
+
 def sphere_grid_source(n: int) -> str:
     return (f"union() for (i = [0:{n - 1}], j = [0:{n - 1}])\n"
             "    translate([i * 10, j * 10, 0]) sphere(6, $fn=32);\n")
@@ -168,7 +177,8 @@ def sphere_grid_source(n: int) -> str:
 
 @dataclass
 class Workload:
-    """One .scad program; `kind` is "echo" (compare message lines), "stl" (compare volumes) or "suite"."""
+    """One .scad program; `kind` is "echo" (compare message lines), "csg" (compare the tree dumps; openscad
+    and solidgen only), "stl" (compare volumes) or "suite"."""
 
     name: str
     what: str
@@ -206,6 +216,8 @@ WORKLOADS = [
     Workload("bosl2_std", "include <BOSL2/std.scad> (library load)", "echo",
              lambda q: bosl2_std_source(BOSL2) if BOSL2 else "", needs_bosl2=True),
     Workload("bosl2_suite", "BOSL2's tests/test_*.scad, run_tests.sh style", "suite", needs_bosl2=True),
+    Workload("module_instances", "1e4 user-module instances to a .csg dump (quick: 900)", "csg",
+             lambda q: module_instances_source(30 if q else 100)),
     Workload("sphere_grid", "union of 8x8 spheres $fn=32 to STL (quick: 3x3)", "stl",
              lambda q: sphere_grid_source(3 if q else 8)),
 ]
@@ -309,12 +321,13 @@ class Result:
     lines: list[str]
     volume: float | None = None
     note: str = ""
+    tree: str | None = None  # the .csg dump a "csg" workload wrote
 
 
 def measure(tool: Tool, scad: Path, work: Path, *, kind: str, repeat: int, timeout: float,
             env: dict[str, str] | None = None) -> Result:
     """Median of `repeat` runs of `tool` on `scad`; stops at the first failure, and after one run over SLOW_S."""
-    out = work / f"{scad.stem}.{tool.name}{'.stl' if kind == 'stl' else tool.echo_suffix}"
+    out = work / f"{scad.stem}.{tool.name}{'.' + kind if kind in ('stl', 'csg') else tool.echo_suffix}"
     runner = Tool(tool.name, tool.command, tool.echo_suffix, tool.reads, {**tool.env, **(env or {})})
     times: list[float] = []
     last = Run(None, [], 0)
@@ -326,9 +339,10 @@ def measure(tool: Tool, scad: Path, work: Path, *, kind: str, repeat: int, timeo
         if last.seconds > SLOW_S:
             break
     volume = stl_volume(out) if kind == "stl" and times else None
+    tree = out.read_text(errors="replace") if kind == "csg" and times and out.is_file() else None
     complete = last.seconds is not None and last.returncode == 0
     seconds = statistics.median(times) if times and complete else None
-    return Result(seconds, times, last.lines, volume, last.note)
+    return Result(seconds, times, last.lines, volume, last.note, tree)
 
 
 def fmt_seconds(result: Result | None) -> str:
@@ -356,6 +370,8 @@ def agrees(kind: str, a: Result, b: Result) -> bool:
     if kind == "stl":
         return (a.volume is not None and b.volume is not None
                 and abs(a.volume - b.volume) <= VOLUME_RTOL * max(abs(b.volume), 1e-12))
+    if kind == "csg":
+        return a.tree is not None and a.tree == b.tree and a.lines == b.lines
     return a.lines == b.lines
 
 
@@ -451,6 +467,9 @@ def main() -> int:
             scad.write_text(workload.source(args.quick))
             results: dict[str, Result | None] = {}
             for tool in tools:
+                if workload.kind == "csg" and tool.name not in ("solidgen", "openscad"):
+                    results[tool.name] = None  # the peers' drivers write no tree dump
+                    continue
                 results[tool.name] = measure(tool, scad, work, kind=workload.kind, repeat=repeat,
                                              timeout=args.timeout)
             reference = reference_of(results)
