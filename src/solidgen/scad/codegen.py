@@ -1,4 +1,5 @@
-"""Python source generated per OpenSCAD user function, compiled once with `compile()`.
+"""Python source generated per OpenSCAD user function, compiled once with `compile()` (and kept
+compiled on disk for the next run: `code_cache`).
 
 The closures of solidgen.scad.compiled still pay a Python call per ast node and
 a dict lookup through a chain of scopes per variable. For a function called
@@ -52,6 +53,7 @@ from typing import TYPE_CHECKING, Any
 
 from solidgen.scad import ast
 from solidgen.scad import operators as ops
+from solidgen.scad.code_cache import compiled
 from solidgen.scad.context import MISSING, LocalScope, Scope, UserFunction
 from solidgen.scad.limits import MAX_DEPTH, MAX_RANGE, MAX_TAIL_CALLS
 from solidgen.scad.values import UNDEF, FunctionValue
@@ -130,7 +132,7 @@ class Generator:
             name = "expression" if definition is None else f"function {definition.name}"
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", SyntaxWarning)
-                code = compile(source, f"<scad {name}>", "exec")
+                code = compiled(source, f"<scad {name}>")
         except (Unsupported, SyntaxError, RecursionError, MemoryError, ValueError):
             # compile() refuses nesting past its limits (blocks, indentation, parser stack): the closures run it
             return None
