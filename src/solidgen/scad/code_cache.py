@@ -1,23 +1,24 @@
 """The code objects of generated Python source, kept on disk between runs.
 
 `codegen` writes Python source for the user functions a program calls often;
-`compile()` of it was an eighth of BOSL2's test suite (~3.5 ms a function, a few
+`compile()` of it was an eighth of BOSL2's test suite (2 to 3.5 ms a function, a few
 hundred functions a file), the same functions again in every run. Here each
 compiled source is stored once, marshalled, under the digest of its text, in the
 parse cache's folder (`loader.cache_dir()`, turned off as it is); a run that
-generates the same source loads it (~0.1 ms) instead.
+generates the same source loads it (0.13 ms) instead.
 
 An entry is named by the digest of the file name given to `compile()`, the source
 and the Python's bytecode magic number; its content carries a digest of itself.
 A missing, damaged or foreign entry is a miss, and a folder that cannot be written
 is skipped: the cache only ever saves time. The folder holds at most `MAX_ENTRIES`:
 past that, the first write of a process removes the older half (by modification time).
+
+hashlib and marshal are imported with the first generated function, not with the
+interpreter (a preview or an echo-only run never needs them).
 """
 
 from __future__ import annotations
 
-import hashlib
-import marshal
 import os
 from pathlib import Path
 from types import CodeType
@@ -39,6 +40,7 @@ def compiled(source: str, filename: str) -> CodeType:
     folder = _folder()
     if folder is None:
         return compile(source, filename, "exec")
+    import hashlib
     import importlib.util
 
     name = hashlib.blake2b(b"\0".join((importlib.util.MAGIC_NUMBER, filename.encode("utf-8", "surrogatepass"),
@@ -58,6 +60,9 @@ def _folder() -> Path | None:
 
 def _read(entry: Path) -> CodeType | None:
     """The code stored in `entry`, or None where it is missing or not whole."""
+    import hashlib
+    import marshal
+
     try:
         data = entry.read_bytes()
     except OSError:
@@ -75,6 +80,9 @@ def _read(entry: Path) -> CodeType | None:
 
 def _write(entry: Path, code: CodeType) -> None:
     """Store `code` atomically (without fsync: a lost entry is compiled again)."""
+    import hashlib
+    import marshal
+
     from solidgen.io.atomic import atomic_write
 
     folder = entry.parent
