@@ -102,6 +102,9 @@ def _check_special(fn: Number, fa: Number, fs: Number) -> tuple[float, float, fl
 
 def _nodes(items: Iterable[N.Node | Iterable[N.Node]]) -> tuple[N.Node, ...]:
     """Flatten node arguments: `union(a, b)` and `union([a, b])` mean the same."""
+    if type(items) is tuple and len(items) == 1 and type(items[0]) is tuple and N.NODE_TYPES.issuperset(
+            map(type, items[0])):
+        return items[0]  # the .scad evaluator's one tuple of children
     out: list[N.Node] = []
     for item in items:
         if isinstance(item, N.Node):

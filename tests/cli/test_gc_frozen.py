@@ -69,3 +69,19 @@ def test_a_host_that_froze_objects_keeps_them_frozen(library_model: Path,
         assert gc.get_freeze_count() == before
     finally:
         gc.unfreeze()
+
+
+def test_full_collections_are_rarer_during_the_run_only(library_model: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    seen = []
+    make = scad_options._recording_loader
+
+    def recording():
+        loader = make()
+        loader.on_load = lambda tree: seen.append(gc.get_threshold())
+        return loader
+
+    monkeypatch.setattr(scad_options, "_recording_loader", recording)
+    before = gc.get_threshold()
+    scad_options.run(library_model, flags_from_options(), preview=False)
+    assert seen == [(before[0], before[1], max(before[2], scad_options.FULL_COLLECTION_SPACING))]
+    assert gc.get_threshold() == before

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import sys
 from dataclasses import FrozenInstanceError
+from itertools import chain
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from solidgen._fields import dataclass_field
@@ -31,6 +32,7 @@ Vec = tuple[float, ...]
 
 
 _SCALARS = frozenset((float, int, bool, str, type(None)))
+_TUPLES = frozenset((tuple,))
 
 
 def _freeze(value: Any) -> Any:
@@ -40,8 +42,9 @@ def _freeze(value: Any) -> Any:
         return value
     if kind is tuple and _SCALARS.issuperset(map(type, value)):
         return value
-    if kind is tuple and all(type(row) is tuple and _SCALARS.issuperset(map(type, row)) for row in value):
-        return value  # a matrix, or points, already frozen
+    if kind is tuple and _TUPLES.issuperset(map(type, value)) and _SCALARS.issuperset(
+            map(type, chain.from_iterable(value))):
+        return value  # a matrix, or points, already frozen (each test a loop in C)
     if isinstance(value, (list, tuple)):
         return tuple(map(_freeze, value))
     np = sys.modules.get("numpy")  # without numpy loaded, no value is a numpy one: a .scad run may not load it
@@ -65,6 +68,9 @@ class _ConstructorSignature:
         return inspect.Signature([inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default,
                                                     annotation=fields[name].type)
                                   for name, default in owner._defaults.items()], return_annotation=None)
+
+
+NODE_TYPES: set[type] = set()  # Node and every subclass: `NODE_TYPES.issuperset(map(type, xs))` tests nodes in C
 
 
 class Node(NodeAPI):
@@ -91,6 +97,7 @@ class Node(NodeAPI):
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
         _record_fields(cls)
+        NODE_TYPES.add(cls)
 
     def __init__(self, **arguments: Any) -> None:
         defaults = self._defaults
@@ -166,8 +173,13 @@ class Node(NodeAPI):
 
     def _children_dim(self) -> int:
         """2 or 3 from the first child that has a dimension; 0 for an empty group."""
-        return next((c.dim for c in self.children if c.dim), 0)
+        for child in self.children:
+            if child.dim:
+                return child.dim
+        return 0
 
+
+NODE_TYPES.add(Node)
 
 _COMPUTED = ("key", "dim")
 
