@@ -25,8 +25,12 @@ import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from solidgen.errors import SolidgenError
+
+if TYPE_CHECKING:
+    from solidgen.scad.runtime_errors import CallTrace
 
 
 @dataclass
@@ -130,9 +134,14 @@ class HardWarningStop(BaseException):
     """`--hardwarnings` met a WARNING: the run stops there (a BaseException, so that no
     `except Exception` inside the evaluator takes it for one of its own errors)."""
 
-    def __init__(self, trace: list[str]) -> None:
+    def __init__(self, call_trace: CallTrace) -> None:
         super().__init__("stopped at a warning (--hardwarnings)")
-        self.trace = trace
+        self.call_trace = call_trace  # builtin calls it leaves add their frames (runtime_errors.add_frame)
+
+    @property
+    def trace(self) -> list[str]:
+        """The TRACE lines openscad prints after the warning: the calls under way, innermost first."""
+        return self.call_trace.lines()
 
 
 class ScadStopped(SolidgenError):
@@ -184,9 +193,9 @@ def _openscad_log(evaluator: object, loader: object, tree: object, flags: OpenSc
     TRACE lines (innermost first, as for an ERROR). --check-parameters false: no warnings of
     the arguments of user modules (those of functions and builtins stay, as in openscad).
     """
-    from solidgen.scad.expressions import MAX_TRACE
-    from solidgen.scad.messages import MessageLog, unrepeated
+    from solidgen.scad.messages import MessageLog
     from solidgen.scad.modules import BUILTIN_MODULES
+    from solidgen.scad.runtime_errors import CallTrace
 
     places: set | None = None
     if not flags.check_parameters:
@@ -207,10 +216,7 @@ def _openscad_log(evaluator: object, loader: object, tree: object, flags: OpenSc
                 return
             super().append(line)
             if flags.hardwarnings and line.startswith("WARNING:"):
-                calls = evaluator.calls[-MAX_TRACE:]  # type: ignore[attr-defined]
-                where = evaluator.where  # type: ignore[attr-defined]
-                raise HardWarningStop(unrepeated([f"TRACE: called by '{name}'{where(pos)}"
-                                                  for name, pos in reversed(calls)]))
+                raise HardWarningStop(CallTrace(evaluator.calls.copy(), evaluator.where))  # type: ignore[attr-defined]
 
     return OpenScadLog()
 

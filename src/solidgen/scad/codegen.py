@@ -56,6 +56,7 @@ from solidgen.scad import operators as ops
 from solidgen.scad.code_cache import compiled
 from solidgen.scad.context import MISSING, LocalScope, Scope, UserFunction
 from solidgen.scad.limits import MAX_DEPTH, MAX_RANGE, MAX_TAIL_CALLS
+from solidgen.scad.runtime_errors import add_frame
 from solidgen.scad.values import UNDEF, FunctionValue
 
 if TYPE_CHECKING:
@@ -255,7 +256,7 @@ class Generator:
         def recursion(target: Callable, pos: ast.Pos) -> None:  # pos: the call's, as OpenSCAD names it
             definition = target.definition
             ev.depth = 0
-            raise ev.error(f"Recursion detected calling function '{definition.name}'", pos)
+            raise ev.recursion_error(definition.name, pos)
 
         def tail_limit(definition: ast.FunctionDef) -> None:
             raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.pos)
@@ -270,6 +271,7 @@ class Generator:
             "_truth": ops.is_true, "_fmod": ops.fmod, "_eq": ops.equals, "_index": index_value,
             "_member": member_value,
             "_iterate": ev.iterate, "_lazy": lambda thunks: bound(thunks, None), "_calls": ev.calls,
+            "_add_frame": add_frame,
             "_VN": ev.variable_names, "_UNDEF": UNDEF, "_M": MISSING, "_MAXD": MAX_DEPTH,
             "_MAXT": MAX_TAIL_CALLS, "_BUILTIN": _BUILTIN, "_FALLBACK": _FALLBACK, "_float": float,
         }
@@ -737,8 +739,14 @@ class _Writer:
         self.line(f"    {result} = _fb({self.const(self.compiler(e))}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
         self.line("else:")
         self.level += 1
-        if builtin:
+        if builtin:  # an OpenSCAD call frame: what stops inside names it on the way out
+            self.line("try:")
+            self.level += 1
             self.line(f"{result} = {self.builtin(e, env, depth)}")
+            self.level -= 1
+            self.line("except BaseException as _stopped:")
+            self.line(f"    _add_frame(_stopped, len(_calls), {self.const((name, e.pos))})")
+            self.line("    raise")
         else:
             self.direct(e, env, depth, target, result)
         self.level -= 1

@@ -41,6 +41,7 @@ from solidgen.scad import utf8
 from solidgen.scad.codegen import Generator
 from solidgen.scad.context import MISSING, LocalScope, Scope
 from solidgen.scad.limits import MAX_DEPTH, MAX_LOOP, MAX_TAIL_CALLS
+from solidgen.scad.runtime_errors import add_frame
 from solidgen.scad.values import UNDEF, FunctionValue, Range, Value, type_name
 
 if TYPE_CHECKING:
@@ -761,17 +762,31 @@ class Compiler:
                 ev.warn(f"Ignoring unknown function '{name}'", pos)
                 return UNDEF
             return unknown
+        # each closure below is a TRACE frame of OpenSCAD's: what stops inside it (an argument's
+        # failed assertion, a hard warning of its own) names it on the way out (add_frame)
         TYPE_TESTS, _, LazyArgs, _UNARY, EAGER = _builtin_tables()
         closures = [self(a.value) for a in _builtin_order(e.args)]
+        calls, frame = ev.calls, (name, pos)
         eager = EAGER.get(builtin)
         if eager is not None:  # every argument read, in order: evaluated here, no Call made
             values = _values_of(closures)
-            return lambda scope: eager(values(scope))
+
+            def eager_call(scope: Scope) -> Value:
+                try:
+                    return eager(values(scope))
+                except BaseException as stopped:
+                    add_frame(stopped, len(calls), frame)
+                    raise
+            return eager_call
         invoke = self.builtin_invoker(e, builtin)
         bound = LazyArgs.bound
 
         def general(scope: Scope) -> Value:
-            return invoke(bound(closures, scope))
+            try:
+                return invoke(bound(closures, scope))
+            except BaseException as stopped:
+                add_frame(stopped, len(calls), frame)
+                raise
 
         if len(closures) != 1:
             return general
@@ -779,18 +794,32 @@ class Compiler:
         argument = closures[0]
         test = TYPE_TESTS.get(name)
         if test is not None:
-            return lambda scope: test(argument(scope))
+            def type_test(scope: Scope) -> Value:
+                try:
+                    return test(argument(scope))
+                except BaseException as stopped:
+                    add_frame(stopped, len(calls), frame)
+                    raise
+            return type_test
         unary = _UNARY.get(name)
         if unary is not None:
             def math_call(scope: Scope) -> Value:
-                value = argument(scope)
-                return float(unary(value)) if type(value) is float else invoke([value])
+                try:
+                    value = argument(scope)
+                    return float(unary(value)) if type(value) is float else invoke([value])
+                except BaseException as stopped:
+                    add_frame(stopped, len(calls), frame)
+                    raise
             return math_call
         if name == "len":
             def length(scope: Scope) -> Value:
-                value = argument(scope)
-                kind = type(value)
-                return float(len(value)) if kind is tuple or (kind is str and value.isascii()) else invoke([value])
+                try:
+                    value = argument(scope)
+                    kind = type(value)
+                    return float(len(value)) if kind is tuple or (kind is str and value.isascii()) else invoke([value])
+                except BaseException as stopped:
+                    add_frame(stopped, len(calls), frame)
+                    raise
             return length
         return general
 
@@ -898,7 +927,7 @@ class Compiler:
             ev.depth += 1
             if ev.depth > MAX_DEPTH:
                 ev.depth = 0
-                raise ev.error(f"Recursion detected calling function '{definition.name}'", site.pos)  # the call's
+                raise ev.recursion_error(definition.name, site.pos)
             try:
                 ready = self.functions.get(id(definition))
                 if ready is None:
@@ -964,7 +993,7 @@ class Compiler:
         ev.depth += 1
         if ev.depth > MAX_DEPTH:
             ev.depth = 0
-            raise ev.error(f"Recursion detected calling function '{shown}'", call_pos)
+            raise ev.recursion_error(shown, call_pos, call_on_stack=name is not None)
         try:
             params = self.parameters(fn.params)
             body = self.tail(fn.body, name)

@@ -27,8 +27,7 @@ from solidgen.scad.limits import (  # noqa: F401 (re-exported)
     MAX_TRACE,
 )
 from solidgen.scad.loader import read_source
-from solidgen.scad.messages import unrepeated
-from solidgen.scad.runtime_errors import ScadRuntimeError
+from solidgen.scad.runtime_errors import CallTrace, ScadRuntimeError
 from solidgen.scad.values import UNDEF, Range, Value, range_count
 
 
@@ -147,9 +146,16 @@ class Expressions:
         except (OSError, IndexError):
             pass
         error = ScadRuntimeError(reason, self.display(pos[0]), pos[1], pos[2], source_line)
-        # OpenSCAD names the innermost twelve calls under way, innermost first (five of a repeated line)
-        error.trace = unrepeated([f"TRACE: called by '{name}'{self.where(where)}"
-                                  for name, where in reversed(self.calls[-MAX_TRACE:])])
+        error.call_trace = CallTrace(self.calls.copy(), self.where)
+        return error
+
+    def recursion_error(self, name: str, pos: ast.Pos, *, call_on_stack: bool = True) -> ScadRuntimeError:
+        """OpenSCAD's error for a function call past the depth limit, at the call's `pos`. The call
+        itself is no frame of its TRACE lines (openscad checks the depth before it enters the call):
+        `call_on_stack` says it was pushed on the call stack already, and is left out."""
+        error = self.error(f"Recursion detected calling function '{name}'", pos)
+        if call_on_stack:
+            del error.call_trace.frames[-1:]
         return error
 
     # ------------------------------------------------------------------ arguments
