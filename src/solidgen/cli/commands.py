@@ -279,7 +279,7 @@ def _write_scad_output(run, model: Path, output: Path, suffix: str, flags: OpenS
         # openscad writes the tree of a stopped run as an empty one, and exits 0
         _write_tree(output, model, (run.result.csg() if run.stopped is None else "") + "\n")
     elif run.stopped is not None or not run.result.nodes:
-        print("Current top level object is empty.", file=sys.stderr)  # openscad's words, and exit 1
+        print(f"Current top level object is {_nothing_words(suffix)}.", file=sys.stderr)  # openscad's, exit 1
         raise SystemExit(1)
     elif ray_cast:
         from solidgen.csg.raycast import preview
@@ -368,13 +368,19 @@ def convert_file(source: Path, target: Path) -> None:
 _FLAT_FORMATS = (".svg", ".dxf")
 
 
+def _nothing_words(suffix: str) -> str:
+    """What openscad 2021.01 says of a top level with no geometry for the format `suffix`: "empty",
+    or for a 2D format "not a 2D object" (it says so of an empty 2D result too)."""
+    return "not a 2D object" if suffix in _FLAT_FORMATS else "empty"
+
+
 def _unfit_geometry(geometry: object, suffix: str) -> str:
     """What openscad says is wrong with the top level object for the format `suffix` ("empty",
     "not a 3D object", "not a 2D object"), or "" when it fits."""
     from solidgen.geom.shape import Shape
 
     if geometry.is_empty():
-        return "empty"
+        return _nothing_words(suffix)
     if isinstance(geometry, Shape) != (suffix in _FLAT_FORMATS):
         return f"not a {'2D' if suffix in _FLAT_FORMATS else '3D'} object"
     return ""
