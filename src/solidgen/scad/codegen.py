@@ -277,16 +277,26 @@ class Generator:
         }
 
 
+_PARTS: dict[type, tuple[str, ...]] = {}  # an ast node class -> its slots that may hold nodes
+
+
 def _occurs(kinds: tuple[type, ...], e: Any) -> bool:
-    """Whether a node of one of `kinds` occurs anywhere in `e`."""
-    if isinstance(e, kinds):
-        return True
-    if isinstance(e, tuple):
-        return any(_occurs(kinds, x) for x in e)
-    slots = getattr(type(e), "__slots__", None)
-    if slots is None or not hasattr(e, "pos"):
-        return False
-    return any(_occurs(kinds, getattr(e, name)) for name in slots if name != "pos")
+    """Whether a node of one of `kinds` occurs anywhere in `e` (a walk without recursion)."""
+    pending = [e]
+    while pending:
+        e = pending.pop()
+        if isinstance(e, kinds):
+            return True
+        kind = type(e)
+        if kind is tuple:
+            pending.extend(e)
+            continue
+        parts = _PARTS.get(kind)
+        if parts is None:
+            slots = getattr(kind, "__slots__", ()) if issubclass(kind, ast._Node) else ()
+            parts = _PARTS[kind] = tuple(name for name in slots if name != "pos")
+        pending.extend([getattr(e, name) for name in parts])
+    return False
 
 
 def _uses_literal(e: Any) -> bool:
