@@ -298,13 +298,16 @@ def _lines(root: N.Node, out: list[str], folder: str | None = None) -> None:
         if node is None:  # the end of a node's children
             out.append(pad + "}")
             continue
-        marks = set()
-        while isinstance(node, N.Modifier):  # written as a mark before the tabs of the line it marks
-            marks.add(node.kind)
-            node = node.children[0]
+        prefix = ""
+        if isinstance(node, N.Modifier):  # written as a mark before the tabs of the line it marks
+            marks = set()
+            while isinstance(node, N.Modifier):
+                marks.add(node.kind)
+                node = node.children[0]
+            prefix = ("%" if "%" in marks else "") + ("#" if "#" in marks else "")
         node = openscad_equivalent(node)
         title = node.primitive if isinstance(node, N.Unreadable) else node.name
-        head = f"{''.join(m for m in '%#' if m in marks)}{pad}{title}({_args(node, folder)})"
+        head = f"{prefix}{pad}{title}({_args(node, folder)})"
         if not node.children or _extruded_file(node) is not None:
             out.append(head + ";")
             continue
