@@ -41,7 +41,6 @@ generated per function, solidgen.scad.codegen): the "before" of that step.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import shutil
 import statistics
@@ -52,6 +51,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from solidgen.scad.reference_libraries import bosl2_folder
 
 DEFAULT_PEERS = Path("/work/peers/venv312/bin/python")
 MESSAGE_PREFIXES = ("ECHO:", "WARNING:", "ERROR:", "DEPRECATED:", "TRACE:")
@@ -187,16 +188,7 @@ class Workload:
     needs_bosl2: bool = False
 
 
-def bosl2_folder() -> Path | None:
-    """The BOSL2 copy inside the installed solidpython2 package, or None."""
-    spec = importlib.util.find_spec("solid2")
-    if spec is None or not spec.submodule_search_locations:
-        return None
-    folder = Path(next(iter(spec.submodule_search_locations))) / "extensions" / "bosl2" / "BOSL2"
-    return folder if (folder / "std.scad").is_file() else None
-
-
-BOSL2 = bosl2_folder()
+BOSL2 = bosl2_folder(with_tests=True)
 QUICK_SUITE = ("test_comparisons.scad", "test_strings.scad", "test_fnliterals.scad", "test_version.scad")
 
 WORKLOADS = [

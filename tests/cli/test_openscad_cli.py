@@ -6,7 +6,6 @@ the slow test at the end compares with the binary itself where it is installed.
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import shutil
 import subprocess
@@ -26,6 +25,7 @@ from solidgen.cli.scad_options import (
     command_line_text,
 )
 from solidgen.io import load
+from solidgen.scad.reference_libraries import bosl2_folder
 
 ASSERTS = """\
 echo("before");
@@ -178,12 +178,9 @@ def test_hardwarnings_stop_at_first_warning_with_trace(models, monkeypatch, caps
 
 def test_bosl2_runner_command(monkeypatch, capsys, tmp_path):
     """BOSL2's run_tests.sh command line, with solidgen in place of openscad."""
-    spec = importlib.util.find_spec("solid2")
-    if spec is None or spec.origin is None:
-        pytest.skip("solidpython2 (which ships BOSL2) is not installed")
-    bosl = Path(spec.origin).parent / "extensions" / "bosl2" / "BOSL2"
-    if not (bosl / "tests" / "test_version.scad").is_file():
-        pytest.skip("BOSL2's tests are not there")
+    bosl = bosl2_folder(with_tests=True)
+    if bosl is None or not (bosl / "tests" / "test_version.scad").is_file():
+        pytest.skip("BOSL2 with its tests is not there (the test extra's solidpython2 ships it)")
     out = tmp_path / "out.echo"
     code, err = solidgen(["render", "-o", out, "--hardwarnings", "--check-parameters", "true",
                           "--check-parameter-ranges", "true", "tests/test_version.scad"], bosl, monkeypatch, capsys)

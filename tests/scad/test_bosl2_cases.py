@@ -25,6 +25,7 @@ from pathlib import Path
 import pytest
 
 from solidgen.scad.evaluator import evaluate_source
+from solidgen.scad.reference_libraries import bosl2_folder
 from solidgen.scad.runtime_errors import ScadRuntimeError
 
 _PREFIXES = ("ECHO:", "WARNING:", "DEPRECATED:", "ERROR:")
@@ -244,20 +245,6 @@ def test_bosl2_construct_matches_openscad(name: str, tmp_path: Path) -> None:
     assert csg == case["csg"]
 
 
-def _bosl2_folder() -> Path | None:
-    """BOSL2 on OPENSCADPATH, else the copy the solidpython2 package ships (the test extra installs it)."""
-    for entry in os.environ.get("OPENSCADPATH", "").split(os.pathsep):
-        if entry and (Path(entry) / "BOSL2" / "std.scad").is_file():
-            return Path(entry) / "BOSL2"
-    import importlib.util
-
-    spec = importlib.util.find_spec("solid2")
-    if spec is None or not spec.submodule_search_locations:
-        return None
-    folder = Path(next(iter(spec.submodule_search_locations))) / "extensions" / "bosl2" / "BOSL2"
-    return folder if (folder / "std.scad").is_file() else None
-
-
 BOSL2_PROGRAM = """include <BOSL2/std.scad>
 echo(bosl_version_str());
 cuboid([20,20,10], rounding=2);
@@ -271,7 +258,7 @@ def test_bosl2_program_matches_openscad(tmp_path: Path, monkeypatch: pytest.Monk
     """A BOSL2 program gives OpenSCAD's messages and .csg tree (BOSL2 is not shipped: it must be
     on OPENSCADPATH; the openscad binary gives the expected output, an ERROR included where
     this BOSL2 needs a newer OpenSCAD than 2021.01)."""
-    bosl2 = _bosl2_folder()
+    bosl2 = bosl2_folder()
     if bosl2 is None:
         pytest.skip("BOSL2 is neither on OPENSCADPATH nor installed with solidpython2")
     if shutil.which("openscad") is None:

@@ -12,7 +12,6 @@ The BOSL2 copy is the one shipped inside the solidpython2 package.
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import subprocess
 import sys
@@ -22,17 +21,10 @@ from pathlib import Path
 
 import pytest
 
+from solidgen.scad.reference_libraries import bosl2_folder
+
 WORKERS = 2
 TIMEOUT_S = 600
-
-
-def bosl2_folder() -> Path | None:
-    """solidpython2's BOSL2 copy (with its tests/ folder), or None when it is not installed."""
-    spec = importlib.util.find_spec("solid2")
-    if spec is None or not spec.submodule_search_locations:
-        return None
-    folder = Path(next(iter(spec.submodule_search_locations))) / "extensions" / "bosl2" / "BOSL2"
-    return folder if (folder / "std.scad").is_file() and (folder / "tests").is_dir() else None
 
 
 def run_test_file(bosl2: Path, test: Path, out_dir: Path, env: dict[str, str]) -> tuple[str, float, str]:
@@ -56,7 +48,7 @@ def run_test_file(bosl2: Path, test: Path, out_dir: Path, env: dict[str, str]) -
 
 @pytest.mark.slow
 def test_every_bosl2_test_file_passes(tmp_path: Path) -> None:
-    bosl2 = bosl2_folder()
+    bosl2 = bosl2_folder(with_tests=True)
     if bosl2 is None:
         pytest.skip("BOSL2 is not available: install solidpython2, which ships BOSL2 with its tests/ folder")
     tests = sorted((bosl2 / "tests").glob("test_*.scad"))

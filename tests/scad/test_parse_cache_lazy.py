@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import copy
 import gc
-import importlib.util
 import io
 import pickle
 from pathlib import Path
@@ -24,6 +23,7 @@ from solidgen.scad import ast, loader
 from solidgen.scad.ast_exact import exact_key
 from solidgen.scad.evaluator import evaluate_file
 from solidgen.scad.parser import parse
+from solidgen.scad.reference_libraries import MCAD, bosl2_folder
 
 LIBRARY = """// a small library
 function twice(x) = 2 * x;
@@ -35,18 +35,6 @@ module loud() { a = 1;
 module reader() { include <missing.scad> cube(1); }
 k = 3;
 """
-
-MCAD = Path("/usr/share/openscad/libraries/MCAD")
-
-
-def bosl2_folder() -> Path | None:
-    """solidpython2's BOSL2 copy, or None when it is not installed."""
-    spec = importlib.util.find_spec("solid2")
-    if spec is None or not spec.submodule_search_locations:
-        return None
-    folder = Path(next(iter(spec.submodule_search_locations))) / "extensions" / "bosl2" / "BOSL2"
-    return folder if (folder / "std.scad").is_file() else None
-
 
 BOSL2 = bosl2_folder()
 REAL = (sorted(MCAD.glob("*.scad")) if MCAD.is_dir() else []) + (

@@ -18,14 +18,7 @@ from typing import Any
 from solidgen.scad import ast, utf8
 from solidgen.scad.compiled import Compiler
 from solidgen.scad.context import MISSING, Scope
-from solidgen.scad.limits import (  # noqa: F401 (re-exported)
-    MAX_DEPTH,
-    MAX_LOOP,
-    MAX_MODULE_DEPTH,
-    MAX_RANGE,
-    MAX_TAIL_CALLS,
-    MAX_TRACE,
-)
+from solidgen.scad.limits import MAX_MODULE_DEPTH, MAX_RANGE
 from solidgen.scad.loader import read_source
 from solidgen.scad.runtime_errors import CallTrace, ScadRuntimeError
 from solidgen.scad.values import UNDEF, Range, Value, range_count
