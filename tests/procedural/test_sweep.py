@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from solidgen import api
@@ -189,6 +189,8 @@ def test_any_regular_polygon_along_any_segment_is_its_prism(n, r, a, b):
 
 @settings(max_examples=20, deadline=None)
 @given(st.floats(0, 5), st.floats(0.2, 3), st.floats(0.2, 5), st.integers(3, 64))
+@example(1.5646964165663984e-12, 1.0, 2.0, 7)  # a hair off the axis: the kernel used to tear the inner wall
+@example(1e-10, 1.0, 2.0, 16)
 def test_any_lathed_rectangle_is_its_polygonal_annulus(r1, width, h, n):
     solid = lathe(api.square([width, h]).translate([r1, 0]), segments=n).solid()
     r2 = r1 + width

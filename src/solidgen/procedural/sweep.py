@@ -272,6 +272,9 @@ def extrude(profile: Profile, vector: float | Sequence[float] = 1.0, *, twist: f
     return _node(solid, "extrude")
 
 
+_ON_AXIS = 1e-9  # a lathe profile's points nearer the axis than this (times the profile's reach) are on it
+
+
 def lathe(profile: Profile, *, angle: float = 360.0, start: float = 0.0, segments: int | None = None,
           fn: float = 0, fa: float = 12, fs: float = 2) -> N.Node:
     """A surface of revolution: the XY profile (x = distance from the axis, y = height) turned about Z.
@@ -304,6 +307,9 @@ def lathe(profile: Profile, *, angle: float = 360.0, start: float = 0.0, segment
     count = segments if full else segments + 1
     phi = np.radians(start + angle * np.arange(count) / segments)
     x, y = section[:, 0].clip(min=0.0), section[:, 1]
+    # points a hair off the axis would make rings of near-coincident vertices, which the kernel
+    # merges into a torn surface: they are on the axis (and welded, below)
+    x[x < _ON_AXIS * max(1.0, xmax)] = 0.0
     rings = np.stack([np.outer(np.cos(phi), x), np.outer(np.sin(phi), x), np.broadcast_to(y, (count, len(y)))],
                      axis=-1)
     centers = np.zeros((count, 3))
