@@ -495,7 +495,8 @@ def _long_lived_frozen(loader) -> Iterator[None]:
 
     The tree the run builds lives to its end too: full collections come 10x rarer meanwhile
     (`FULL_COLLECTION_SPACING`). Young cycles are still collected as usual, by the younger
-    generations (measured: 10^4 module instances, 20% less CPU; BOSL2's test_geometry, 8%).
+    generations (measured: 10^4 module instances, 1.25 s to 0.96 s in process; BOSL2's test_geometry,
+    about 8%).
     """
     import gc
 
