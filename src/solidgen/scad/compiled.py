@@ -31,6 +31,7 @@ for whatever it does not write itself.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
@@ -767,40 +768,30 @@ class Compiler:
         TYPE_TESTS, _, LazyArgs, _UNARY, EAGER = _builtin_tables()
         closures = [self(a.value) for a in _builtin_order(e.args)]
         calls, frame = ev.calls, (name, pos)
-        eager = EAGER.get(builtin)
-        if eager is not None:  # every argument read, in order: evaluated here, no Call made
-            values = _values_of(closures)
 
-            def eager_call(scope: Scope) -> Value:
+        def framed(answer: Callable[[Any], Value], arguments: Callable[[Scope], Any]) -> Closure:
+            """`answer(arguments(scope))` as a call frame."""
+            def builtin_call(scope: Scope) -> Value:
                 try:
-                    return eager(values(scope))
+                    return answer(arguments(scope))
                 except BaseException as stopped:
                     add_frame(stopped, len(calls), frame)
                     raise
-            return eager_call
+            return builtin_call
+
+        eager = EAGER.get(builtin)
+        if eager is not None:  # every argument read, in order: evaluated here, no Call made
+            return framed(eager, _values_of(closures))
         invoke = self.builtin_invoker(e, builtin)
-        bound = LazyArgs.bound
-
-        def general(scope: Scope) -> Value:
-            try:
-                return invoke(bound(closures, scope))
-            except BaseException as stopped:
-                add_frame(stopped, len(calls), frame)
-                raise
-
+        general = framed(invoke, functools.partial(LazyArgs.bound, closures))
         if len(closures) != 1:
             return general
         # one argument, which these builtins always read: evaluate it, answer directly
         argument = closures[0]
         test = TYPE_TESTS.get(name)
         if test is not None:
-            def type_test(scope: Scope) -> Value:
-                try:
-                    return test(argument(scope))
-                except BaseException as stopped:
-                    add_frame(stopped, len(calls), frame)
-                    raise
-            return type_test
+            return framed(test, argument)
+        # these two answer a number or a vector inline (a call less), so they are frames of their own
         unary = _UNARY.get(name)
         if unary is not None:
             def math_call(scope: Scope) -> Value:
