@@ -9,7 +9,11 @@ instead, in which
 
 - parameters, let() bindings and comprehension loop variables are Python locals;
   a parameter a call leaves out gets its default (evaluated in the definition's
-  scope, as Compiler.bind_values does) at the top of the function's loop;
+  scope, as Compiler.bind does) before the function's loop; a default that could
+  warn or echo is evaluated whether given or not, as OpenSCAD evaluates every default,
+  and a call whose arguments could warn or echo too goes through the closures
+  (OpenSCAD evaluates the defaults first); a tail call's left-out defaults are
+  evaluated once per call site, where it is, as OpenSCAD does;
   a variable of the defining scopes is read from the definition's scope dict
   (the closures' lookup, and its warning, where it is not there);
 - operators are inlined behind a type guard, with the operators module's general
@@ -20,7 +24,8 @@ instead, in which
   per call site and definition scope, and a user function whose code is generated is
   called directly where no argument would warn (no more positional arguments than
   parameters; named ones, passed as Python keywords, each naming a parameter after
-  the positional ones, none twice, none `$`); the recursion depth
+  the positional ones, none twice, none `$`); where two or more arguments could warn
+  or echo, they are evaluated in OpenSCAD's order (argument_order); the recursion depth
   travels as an argument; the call stack `ev.calls` for TRACE lines is kept as the
   closures keep it;
 - a call in tail position of the function's own name loops (OpenSCAD's tail call
@@ -52,6 +57,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from solidgen.scad import ast
+from solidgen.scad.argument_order import iteration_order
 from solidgen.scad import operators as ops
 from solidgen.scad.code_cache import compiled
 from solidgen.scad.context import MISSING, LocalScope, Scope, UserFunction
@@ -69,6 +75,18 @@ _BUILTIN: Any = object()  # a call site's target: the builtin, generated inline
 _SHORT = 16  # loops over [0:n-1] up to this long use one tuple of the values
 _FAST = frozenset(("+", "-", "*", "<", "<=", ">", ">="))
 _COMPREHENSIONS = (ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC)
+
+
+def loud_defaults(target: Any, scope: Scope) -> bool:
+    """Whether generated function `target`, defined in `scope`, has a default that can warn or echo
+    there (OpenSCAD evaluates defaults before the arguments; the generated code after them). Once
+    every variable its defaults read is there, that stays so: `target.quiet` then says so at once."""
+    if target.loud:
+        return True
+    if any(scope.lookup(name) is MISSING for name in target.reads):
+        return True
+    target.quiet = True
+    return False
 
 
 class Unsupported(Exception):
@@ -228,7 +246,7 @@ class Generator:
             """What call site `k` calls from `parent`: _BUILTIN where it was written for the builtin and
             no user function has the name, else the generated function (or _FALLBACK: the closures);
             kept in `targets` unless the user function found may be generated later."""
-            name, count, builtin, named = site
+            name, count, builtin, named, expected, quiet = site
             s: Scope | None = parent.home
             fn = None
             while s is not None and fn is None:
@@ -244,7 +262,9 @@ class Generator:
                         return _FALLBACK  # not called often enough yet: ask again next time
                 # positional arguments first; a named one must name a parameter after them
                 if target is None or count > target.count or any(
-                        target.index.get(n, -1) < count for n in named):
+                        target.index.get(n, -1) < count for n in named) or (
+                        expected is not None and target.names[:count] != expected) or (
+                        not quiet and not target.quiet and loud_defaults(target, fn.scope)):
                     target = _FALLBACK
                 else:
                     library = compiler.library_of(fn)
@@ -258,6 +278,15 @@ class Generator:
             ev.depth = 0
             raise ev.recursion_error(definition.name, pos)
 
+        def tail_defaults(args: tuple, left_out: tuple, parent: Scope, variables: dict, dyn: Scope,
+                          depth: int) -> dict:
+            """The defaults tail call `args` gives the parameters it leaves out, evaluated where it is."""
+            saved, ev.depth = ev.depth, depth
+            try:
+                return ev.tail_defaults(args, left_out, LocalScope(parent, variables, dyn))
+            finally:
+                ev.depth = saved
+
         def tail_limit(definition: ast.FunctionDef) -> None:
             raise ev.error(f"Recursion detected calling function '{definition.name}'", definition.pos)
 
@@ -267,7 +296,7 @@ class Generator:
         return {
             "_fb": run_in, "_fbe": emit_in, "_dflt": default_in, "_echo": echo_in, "_bin": binary, "_neg": minus,
             "_each": each, "_span": span, "_hidden": hidden, "_resolve": resolve, "_recursion": recursion,
-            "_tail_limit": tail_limit,
+            "_tail_limit": tail_limit, "_TD": ev._tail_defaults, "_tdf": tail_defaults,
             "_truth": ops.is_true, "_fmod": ops.fmod, "_eq": ops.equals, "_index": index_value,
             "_member": member_value,
             "_iterate": ev.iterate, "_lazy": lambda thunks: bound(thunks, None), "_calls": ev.calls,
@@ -309,6 +338,12 @@ def _loops(e: Any) -> bool:
     return _occurs((ast.LcFor, ast.LcForC), e)
 
 
+def _plain_default(e: Any) -> bool:
+    """A default whose evaluation can only warn of an unknown variable: none, a literal or a variable."""
+    from solidgen.scad.compiled import silent
+    return e is None or silent(e) or (type(e) is ast.Var and not e.name.startswith("$"))
+
+
 def _clean_let(args: tuple[ast.Argument, ...]) -> bool:
     """A let() the generator binds itself: every value named, each name once, none `$`."""
     names = [a.name for a in args]
@@ -348,11 +383,14 @@ class _Writer:
             p[1] if isinstance(p, tuple) else p.default for p in definition.params]
 
     def source(self) -> str:
+        self.level = 2
+        if self.definition is not None:
+            self.fill_defaults()
+        prologue, self.lines = self.lines, []
         self.level = 3
         if self.definition is None:
             self.line(f"return {self.expr(self.body, self.env, '_d')}")
         else:
-            self.fill_defaults()
             self.tail(self.body, self.env, "_d")
         body = self.lines
         self.lines, self.level = [], 0
@@ -360,13 +398,24 @@ class _Writer:
         self.level = 1
         self.line("_pv = _parent.vars")
         self.line(f"_T = [None] * {self.sites}")
-        # _n: the tail calls so far (a loop the closures began goes on here)
-        self.line(f"def _impl(_dyn, _d{''.join(f', {p}=_M' for p in self.params)}, *, _n=0):")
+        # _n: the tail calls so far (a loop the closures began goes on here); _b: the closures bound
+        # the arguments, defaults evaluated
+        self.line(f"def _impl(_dyn, _d{''.join(f', {p}=_M' for p in self.params)}, *, _n=0, _b=False):")
+        self.lines.extend(prologue)
         self.level = 2
         self.line("while True:")
         self.lines.extend(body)
         self.level = 1
         self.line(f"_impl.count = {len(self.params)}")
+        self.line(f"_impl.names = {tuple(self.env)!r}")
+        # a default other than a literal or a variable: a call whose arguments could warn or echo
+        # binds through the closures, which evaluate defaults first, as OpenSCAD does
+        loud = any(not _plain_default(d) for d in self.defaults)
+        self.line(f"_impl.loud = {loud!r}")
+        # the variables defaults read: one unknown warns, so such a call binds through the closures too
+        reads = tuple(d.name for d in self.defaults if type(d) is ast.Var)
+        self.line(f"_impl.reads = {reads!r}")
+        self.line(f"_impl.quiet = {not loud and not reads!r}")  # no default can warn (see loud_defaults)
         self.line(f"_impl.index = {dict(zip(self.env, range(len(self.params))))!r}")
         self.line(f"_impl.definition = {self.const(self.definition)}")
         self.line("return _impl")
@@ -433,18 +482,22 @@ class _Writer:
 
     def fill_defaults(self) -> None:
         """Code giving each parameter a call left out its default, evaluated in the definition's
-        scope as Compiler.bind_values does (undef where it has none), at the call's depth."""
+        scope as Compiler.bind does (undef where it has none), at the call's depth. A default that
+        could warn or echo is evaluated whether the call gives the parameter or not, as OpenSCAD
+        evaluates every default (here after the arguments, there before them)."""
+        from solidgen.scad.compiled import silent
         for param, default in zip(self.params, self.defaults):
-            self.line(f"if {param} is _M:")
+            if default is None or silent(default):
+                value = "_UNDEF" if default is None else self.expr(default, {}, "_d")
+                self.line(f"if {param} is _M: {param} = {value}")
+                continue
+            self.line("if not _b:")
             self.level += 1
-            if default is None:
-                value = "_UNDEF"
-            elif type(default) in (ast.Number, ast.String, ast.Bool, ast.Undef) or (
-                    type(default) is ast.Var and not default.name.startswith("$")):
-                value = self.expr(default, {}, "_d")  # a constant, or the definition scope's variable
+            if type(default) is ast.Var and not default.name.startswith("$"):
+                value = self.expr(default, {}, "_d")  # the definition scope's variable (warns where unknown)
             else:
                 value = self.assign(f"_dflt({self.const(self.compiler(default))}, _parent, _d)")
-            self.line(f"{param} = {value}")
+            self.line(f"if {param} is _M: {param} = {value}")
             self.level -= 1
 
     # ------------------------------------------------------------------ tail positions
@@ -475,8 +528,17 @@ class _Writer:
         elif kind is ast.Call and type(e.callee) is ast.Var and e.callee.name == self.definition.name:
             if any(a.name is not None for a in e.args) or len(e.args) > len(self.params):
                 raise Unsupported("tail call not bound positionally")
-            atoms = [self.expr(a.value, env, depth) for a in e.args]
-            atoms += ["_M"] * (len(self.params) - len(atoms))  # left out: the loop's top gives the default
+            names = tuple(self.env)
+            atoms = self.arguments(e.args, names[:len(e.args)], env, depth)
+            left_out = names[len(e.args):]
+            if left_out:  # their defaults, evaluated here once for good (see Expressions.tail_defaults)
+                pairs = self.compiler.parameters(self.definition.params).pairs[len(e.args):]
+                kept = self.temp("_c")
+                self.line(f"{kept} = _TD.get({self.const(id(e.args))})")
+                self.line(f"if {kept} is None: {kept} = _tdf({self.const(e.args)}, {self.const(pairs)}, "
+                          f"_parent, {self.scope_vars(env)}, _dyn, {depth})")
+                self.line(f"else: {kept} = {kept}[1]")
+                atoms += [f"{kept}[{name!r}]" for name in left_out]
             self.line("_n += 1")
             self.line(f"if _n >= _MAXT: _tail_limit({self.const(self.definition)})")
             if atoms:
@@ -728,9 +790,18 @@ class _Writer:
         builtin = name not in self.compiler.ev.function_names and self.inlines_builtin(e, env)
         if not builtin and (len(set(named)) != len(named) or any(n.startswith("$") for n in named)):
             return self.fallback(e, env, depth)  # warned of, or dynamic: the closures bind it
+        count = len(e.args) - len(named)
+        expected = None  # the parameter names the positional arguments are evaluated for, checked by _resolve
+        if not builtin and sum(not self.pure(a.value, env) for a in e.args) > 1:
+            guesses = {tuple(p[0] if isinstance(p, tuple) else p.name for p in definition.params)
+                       for definition in self.compiler.ev.function_defs.get(name, {}).values()}
+            if len(guesses) != 1 or len(next(iter(guesses))) < count:
+                return self.fallback(e, env, depth)  # which parameters they are decides their order
+            expected = next(iter(guesses))[:count]
         k = self.sites
         self.sites += 1
-        site = self.const((name, len(e.args) - len(named), builtin, named))
+        quiet = all(self.pure(a.value, env) for a in e.args)  # defaults may be evaluated after these
+        site = self.const((name, count, builtin, named, expected, quiet))
         result, target = self.temp(), self.temp("_g")
         resolution = [f"{target} = _T[{k}]", f"if {target} is None: {target} = _resolve(_T, {k}, {site}, _parent)"]
         closures = f"{target} is _FALLBACK or ({name!r} in _VN and _hidden(_parent, {name!r}))"
@@ -758,11 +829,26 @@ class _Writer:
             self.line(f"    _add_frame(_stopped, len(_calls), {self.const((name, e.pos))})")
             self.line("    raise")
         else:
-            self.direct(e, env, depth, target, result)
+            self.direct(e, env, depth, target, result, expected or ())
         self.level -= 1
         return result
 
-    def direct(self, e: ast.Call, env: dict[str, str], depth: str, target: str, result: str) -> None:
+    def arguments(self, args: tuple[ast.Argument, ...], positional: tuple[str, ...], env: dict[str, str],
+                  depth: str) -> list[str]:
+        """The atoms of arguments `args` (positional ones naming `positional`), listed as written and
+        evaluated in OpenSCAD's order (argument_order) where more than one could warn or echo."""
+        if sum(not self.pure(a.value, env) for a in args) <= 1:
+            return [self.expr(a.value, env, depth) for a in args]
+        taken = iter(positional)
+        keys = [next(taken) if a.name is None else a.name for a in args]
+        atoms: list[str] = [""] * len(args)
+        for key in iteration_order(keys):
+            index = keys.index(key)
+            atoms[index] = self.expr(args[index].value, env, depth)
+        return atoms
+
+    def direct(self, e: ast.Call, env: dict[str, str], depth: str, target: str, result: str,
+               expected: tuple[str, ...]) -> None:
         """The call of a generated function: on the call stack and one level deeper before its
         arguments are evaluated (as the closures' call_user does)."""
         self.line(f"_calls.append({self.const((e.callee.name, e.pos))})")
@@ -770,7 +856,7 @@ class _Writer:
         self.level += 1
         self.line(f"if {depth} >= _MAXD: _recursion({target}, {self.const(e.pos)})")
         inner = self.assign(f"{depth} + 1")
-        atoms = [self.expr(a.value, env, inner) for a in e.args]  # in source order, as Compiler.bind
+        atoms = self.arguments(e.args, expected, env, inner)
         passed = [atom if a.name is None else f"v_{a.name}={atom}" for a, atom in zip(e.args, atoms)]
         self.line(f"{result} = {target}(_dyn, {inner}{''.join(', ' + a for a in passed)})")
         self.level -= 1

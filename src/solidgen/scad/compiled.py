@@ -39,7 +39,8 @@ from typing import TYPE_CHECKING, Any
 from solidgen.scad import ast
 from solidgen.scad import operators as ops
 from solidgen.scad import utf8
-from solidgen.scad.codegen import Generator
+from solidgen.scad.argument_order import match
+from solidgen.scad.codegen import Generator, loud_defaults
 from solidgen.scad.context import MISSING, LocalScope, Scope
 from solidgen.scad.limits import MAX_DEPTH, MAX_LOOP, MAX_TAIL_CALLS
 from solidgen.scad.runtime_errors import add_frame
@@ -100,7 +101,8 @@ class _TailCall:
 class Site:
     """A call site made ready: its ast arguments, position and argument closures."""
 
-    __slots__ = ("args", "ordered", "pos", "positional", "simple", "values")
+    __slots__ = ("args", "closures", "last", "matchings", "order_free", "pos", "positional", "silent", "simple",
+                 "values", "written")
 
     def __init__(self, compiler: Compiler, e: ast.Call) -> None:
         self.args = e.args
@@ -108,9 +110,79 @@ class Site:
         self.simple = all(a.name is None for a in e.args)  # no named argument
         # a named argument lands in the frame even when no parameter has its name
         compiler.ev.variable_names.update(a.name for a in e.args if a.name is not None)
-        self.positional = [compiler(a.value) for a in e.args] if self.simple else []
-        self.ordered = [(a.name, compiler(a.value)) for a in e.args]  # source order
+        self.closures = [compiler(a.value) for a in e.args]  # source order
+        self.positional = self.closures if self.simple else []
         self.values = _values_of(self.positional)  # scope -> the positional values, in order
+        self.written = tuple(a.name for a in e.args)
+        # at most one argument that could warn or echo: the order they are evaluated in cannot show
+        noisy = sum(not silent(a.value) for a in e.args)
+        self.order_free = noisy <= 1
+        self.silent = noisy == 0  # none could: defaults may be evaluated after them
+        self.matchings: dict[tuple[int, bool], tuple] = {}  # (id(params), quiet) -> see matching()
+        self.last: tuple = (None, None, None)  # (params, quiet, values in order): the last ordered()
+
+    def ordered(self, params: Params, quiet: bool) -> Callable[[Scope], list[Value]]:
+        """scope -> the positional values evaluated in OpenSCAD's order for `params` (matching()'s
+        fourth), the last one kept at hand: a site mostly calls one function."""
+        last = self.last
+        if last[0] is not params or last[1] is not quiet:
+            last = self.last = (params, quiet, self.matching(params, quiet)[3])
+        return last[2]
+
+    def matching(self, params: Params, quiet: bool) -> tuple:
+        """(params, the arguments' Matching against them, (name, closure) pairs in evaluation order,
+        scope -> the positional values evaluated in that order but listed as written, the (name,
+        default closure) pairs a call evaluates first, those a tail call leaves out)."""
+        key = (id(params), quiet)
+        found = self.matchings.get(key)
+        if found is None:
+            matched = match(self.written, params.names, None, quiet)
+            closures = self.closures
+            order = [index for _, index in matched.evaluate]
+            given = {name for name, _ in matched.evaluate}
+            noisy = set(params.noisy)
+            found = self.matchings[key] = (
+                params, matched, tuple((name, closures[index]) for name, index in matched.evaluate),
+                self.values if self.order_free else _values_in(closures, order),
+                # the defaults evaluated before the arguments: those left out, and the noisy ones
+                tuple((name, default) for name, default in params.pairs if name not in given or name in noisy),
+                # a tail call's: those it leaves out
+                tuple((name, default) for name, default in params.pairs if name not in given))
+        return found
+
+
+def silent(e: Any) -> bool:
+    """Whether evaluating `e` can neither warn nor echo (a literal), so when it is evaluated cannot show."""
+    kind = type(e)
+    if kind in (ast.Number, ast.String, ast.Bool, ast.Undef, ast.FunctionLiteral):
+        return True
+    if kind is ast.UnaryOp:
+        return e.op in "+-" and type(e.operand) is ast.Number
+    if kind is ast.Vector:
+        return all(silent(item) for item in e.items)
+    return False
+
+
+def _values_in(closures: list[Closure], order: list[int]) -> Callable[[Scope], list[Value]]:
+    """scope -> the values of the first len(order) closures, evaluated in `order` (indices), listed as written."""
+    if order == sorted(order):
+        return _values_of(closures[:len(order)])
+    if order == [1, 0]:
+        a, b = closures[:2]
+
+        def two(scope: Scope) -> list[Value]:
+            second = b(scope)
+            return [a(scope), second]
+        return two
+    steps = [(index, closures[index]) for index in order]
+    count = len(order)
+
+    def values(scope: Scope) -> list[Value]:
+        out: list[Value] = [None] * count  # type: ignore[list-item]
+        for index, closure in steps:
+            out[index] = closure(scope)
+        return out
+    return values
 
 
 def _values_of(closures: list[Closure]) -> Callable[[Scope], list[Value]]:
@@ -131,7 +203,7 @@ def _values_of(closures: list[Closure]) -> Callable[[Scope], list[Value]]:
 class Params:
     """A parameter list made ready: names, (name, default closure or None) pairs."""
 
-    __slots__ = ("count", "names", "nameset", "pairs", "params", "unique")
+    __slots__ = ("count", "names", "nameset", "noisy", "pairs", "params", "unique")
 
     def __init__(self, compiler: Compiler, params: tuple) -> None:
         self.params = params  # kept alive: the cache is keyed by its id
@@ -141,6 +213,8 @@ class Params:
         self.count = len(self.names)
         self.unique = len(self.nameset) == self.count
         self.pairs = tuple((name, None if default is None else compiler(default)) for name, default in pairs)
+        # the defaults that could warn or echo: OpenSCAD evaluates every default, given or not
+        self.noisy = tuple(name for name, default in pairs if default is not None and not silent(default))
         compiler.ev.variable_names.update(self.names)
 
 
@@ -873,23 +947,20 @@ class Compiler:
             return lambda scope: _TailCall(site, scope)
         return self(e)
 
-    def bind_values(self, params: Params, values: list[Value], site: Site, caller: Scope, parent: Scope,
-                    quiet: bool) -> Scope:
-        """The frame of a call whose arguments are all positional, `values` (bind's common case)."""
-        count = len(values)
-        if count > params.count and not quiet:
-            self.ev.warn("Too many unnamed arguments supplied", site.pos, self.ev.library_dir(caller))
-        variables = dict(zip(params.names, values))
-        frame = LocalScope(parent, variables, caller)
-        if count < params.count:
-            for name, default in (params.pairs[count:] if params.unique else params.pairs):
-                if name not in variables:
-                    variables[name] = UNDEF if default is None else default(parent)
-        return frame
+    def warn_matching(self, warnings: tuple[str, ...], site: Site, caller: Scope) -> None:
+        """A call's argument-matching warnings, where OpenSCAD gives each."""
+        ev = self.ev
+        for message in warnings:
+            if message.startswith("argument "):
+                ev.warn(message, site.pos)
+            else:
+                ev.warn(message, site.pos, ev.library_dir(caller))
 
     def bind(self, params: Params, site: Site, caller: Scope, parent: Scope, quiet: bool) -> Scope:
-        """A call's frame: arguments (evaluated in `caller`) bound to parameters as OpenSCAD does,
-        with its warnings (none where `quiet`: a tail call bound before)."""
+        """A call's frame as OpenSCAD 2021.01 makes it: every parameter's default first (evaluated
+        in the definition's scope; a literal one only where the call leaves it out), then the
+        arguments matched to parameters (its warnings; none where `quiet`: a tail call bound
+        before) and evaluated in OpenSCAD's order (see argument_order)."""
         ev = self.ev
         if ev.libraries and parent is not None:
             library = ev.file_scope(parent)
@@ -898,17 +969,26 @@ class Compiler:
                 frame = Scope(parent=parent, caller=caller)
                 ev.bind(params.params, site.args, caller, frame, site.pos, quiet)
                 return frame
-        if site.simple:
-            return self.bind_values(params, site.values(caller), site, caller, parent, quiet)
-        positional, named = ev.resolve_arguments(((name, argument(caller)) for name, argument in site.ordered),
-                                                 params.names, site.pos, quiet, caller)
-        variables = dict(zip(params.names, positional))
-        frame = LocalScope(parent, variables, caller)
-        variables.update(named)
-        for name, default in params.pairs:
-            if name not in variables:
-                variables[name] = UNDEF if default is None else default(parent)
-        return frame
+        _, matched, steps, _, defaults, _ = site.matching(params, quiet)
+        variables = {name: UNDEF if default is None else default(parent) for name, default in defaults}
+        if matched.warnings:
+            self.warn_matching(matched.warnings, site, caller)
+        for name, closure in steps:
+            variables[name] = closure(caller)
+        return LocalScope(parent, variables, caller)
+
+    def tail_frame(self, params: Params, site: Site, caller: Scope, parent: Scope, quiet: bool) -> Scope:
+        """The frame of a tail call, as OpenSCAD 2021.01's prepareTailCallContext makes it: the
+        arguments matched once per call site (warning then), the parameters they leave out given
+        defaults evaluated once per call site where the tail call is, then the arguments evaluated."""
+        ev = self.ev
+        _, matched, steps, _, _, left_out = site.matching(params, quiet)
+        if matched.warnings:
+            self.warn_matching(matched.warnings, site, caller)
+        variables = ev.tail_defaults(site.args, left_out, caller)
+        for name, closure in steps:
+            variables[name] = closure(caller)
+        return LocalScope(parent, variables, caller)
 
     def call_user(self, fn: Any, site: Site, caller: Scope) -> Value:
         """Call user function `fn` (a UserFunction) from `site`; tail calls of its name loop here."""
@@ -925,34 +1005,38 @@ class Compiler:
                     ready = self.functions[id(definition)] = (
                         definition, self.parameters(definition.params), self.tail(definition.body, definition.name))
                 _, params, body = ready
-                parent, bind, quiet = fn.scope, self.bind, False
+                parent, quiet = fn.scope, False
                 library = self.library_of(fn)
                 generated = fn.generated
                 if generated is MISSING:
                     generated = self.generator.instance(fn)
                 names, count = params.names, params.count
                 for iteration in range(MAX_TAIL_CALLS):
-                    if site.simple and (library is None or ev.file_scope(caller) is library):
-                        values = site.values(caller)
-                        given = len(values)
-                        # no parameter named, none too many: nothing to warn of; the generated code
-                        # gives those left out their defaults
-                        if generated is not None and given <= count:
-                            # its frame is its Python locals, its caller `caller`; after a tail call
-                            # the closures bound, the loop goes on there
-                            if iteration:
-                                return generated(caller, ev.depth, *values, _n=iteration)
+                    if iteration:
+                        frame = self.tail_frame(params, site, caller, parent, quiet)
+                    elif site.simple and len(site.args) <= count and (
+                            library is None or ev.file_scope(caller) is library):
+                        # no parameter named, none too many: nothing to warn of
+                        if generated is not None and (
+                                site.silent or generated.quiet or not loud_defaults(generated, parent)):
+                            # its frame is its Python locals, its caller `caller`; it gives the
+                            # parameters left out their defaults, and evaluates the noisy ones
+                            values = (site.values if site.order_free else site.ordered(params, quiet))(caller)
                             return generated(caller, ev.depth, *values)
-                        if given == count:
-                            frame = LocalScope(parent, dict(zip(names, values)), caller)
+                        if generated is None and not params.noisy:
+                            # no default to evaluate first: those left out are literals
+                            values = (site.values if site.order_free else site.ordered(params, quiet))(caller)
+                            frame = LocalScope(parent, dict(zip(names, values)) if len(values) == count
+                                               else self.defaults_after(params, values, parent), caller)
                         else:
-                            frame = self.bind_values(params, values, site, caller, parent, quiet)
+                            frame = self.bind(params, site, caller, parent, quiet)
                     else:
-                        frame = bind(params, site, caller, parent, quiet)
-                        variables = frame.vars
-                        if generated is not None and type(frame) is LocalScope and len(variables) == count:
-                            # bound (and warned) here, every argument a parameter: the generated code runs it
-                            return generated(caller, ev.depth, *[variables[name] for name in names], _n=iteration)
+                        frame = self.bind(params, site, caller, parent, quiet)
+                    variables = frame.vars
+                    if generated is not None and type(frame) is LocalScope and len(variables) == count:
+                        # bound (and warned) here, every argument a parameter: the generated code runs it
+                        return generated(caller, ev.depth, *[variables[name] for name in names], _n=iteration,
+                                         _b=True)
                     value = body(frame)
                     if type(value) is not _TailCall:
                         return value
@@ -965,6 +1049,15 @@ class Compiler:
                 ev.depth -= 1
         finally:
             ev.calls.pop()
+
+    @staticmethod
+    def defaults_after(params: Params, values: list[Value], parent: Scope) -> dict[str, Value]:
+        """The variables of a call giving the first len(values) parameters, the rest their (literal) defaults."""
+        variables = dict(zip(params.names, values))
+        for name, default in params.pairs[len(values):]:
+            if name not in variables:
+                variables[name] = UNDEF if default is None else default(parent)
+        return variables
 
     def library_of(self, fn: Any) -> Scope | None:
         """The used library's file scope user function `fn` lies in (None: none), found once:
@@ -988,13 +1081,14 @@ class Compiler:
         try:
             params = self.parameters(fn.params)
             body = self.tail(fn.body, name)
-            parent, bind, quiet = fn.scope, self.bind, False
+            parent = fn.scope
+            frame = self.bind(params, site, caller, parent, False)
             for _ in range(MAX_TAIL_CALLS):
-                value = body(bind(params, site, caller, parent, quiet))
+                value = body(frame)
                 if type(value) is not _TailCall:
                     return value
                 site, caller = value.site, value.scope
-                quiet = ev.tail_bound(site.args)
+                frame = self.tail_frame(params, site, caller, parent, ev.tail_bound(site.args))
             raise ev.error(f"Recursion detected calling function '{shown}'", call_pos)
         finally:
             ev.depth -= 1

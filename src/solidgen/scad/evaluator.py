@@ -28,7 +28,8 @@ from solidgen.scad.errors import ScadSyntaxError
 from solidgen.scad.expressions import Expressions, message_place
 from solidgen.scad.loader import Loader, read_source
 from solidgen.scad.messages import MessageLog
-from solidgen.scad.modules import BUILTIN_MODULES, PRIMITIVES, BuiltinCall, instantiate
+from solidgen.scad.argument_order import match
+from solidgen.scad.modules import BUILTIN_MODULES, PARAMETERS, PRIMITIVES, BuiltinCall, instantiate
 from solidgen.scad.parser import parse
 from solidgen.scad.runtime_errors import ScadRuntimeError
 from solidgen.scad.values import UNDEF, Range, Value
@@ -252,6 +253,7 @@ class Evaluator(Expressions):
         for f in body.functions:
             scope.functions[f.name] = UserFunction(f, scope)
             self.function_names.add(f.name)  # calls of other names skip the search for a user function
+            self.function_defs.setdefault(f.name, {})[id(f)] = f  # params not read: they may be still on disk
         for m in body.modules:
             scope.modules[m.name] = UserModule(m, scope)
             self.module_names.add(m.name)  # instantiations of other names skip the search for a user module
@@ -324,11 +326,22 @@ class Evaluator(Expressions):
     def builtin_module(self, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         """A builtin module's node: its arguments read (and warned of) before its children run, as
         OpenSCAD reads them."""
-        args, kwargs = self.arguments(call.args, scope, call.pos)
         site = self._builtin_sites.get(id(call))
         if site is None:
             site = self._builtin_sites[id(call)] = self._builtin_site(call)
-        _, warn, deprecate_here, directory, written = site
+        _, warn, deprecate_here, directory, written, matching = site
+        warn_args = self.local_warner(call.pos, scope) if self.libraries else warn
+        bound = None
+        if matching is None:  # solidgen's own modules: evaluated as written, bound by the module
+            args, kwargs = self.arguments(call.args, scope, call.pos)
+        else:  # matched first, then evaluated in OpenSCAD's order (see argument_order)
+            for message in matching.warnings:
+                (warn if message.startswith("argument ") else warn_args)(message)
+            arguments = call.args
+            kwargs = {key: self.expr(arguments[index].value, scope) for key, index in matching.evaluate}
+            args = [kwargs[key] for key, index in sorted(matching.evaluate, key=lambda pair: pair[1])
+                    if arguments[index].name is None]
+            bound = {key: value for key, value in kwargs.items() if key[0] != "$"}
         self.stack.append(call.name)
         try:
             inner = Scope(parent=scope, vars={k: v for k, v in kwargs.items() if k[0] == "$"} if kwargs else None)
@@ -344,7 +357,7 @@ class Evaluator(Expressions):
                 del log[mark:]
             node = instantiate(self._caught, BuiltinCall(call.name, args, kwargs, children, inner.special, warn,
                                            self._fmt.echo_repr,
-                                           warn_args=self.local_warner(call.pos, scope) if self.libraries else warn,
+                                           warn_args=warn_args, bound=bound,
                                            deprecate=self.deprecate, directory=directory,
                                            document_root=self.main_dir, check_ranges=self.check_parameter_ranges,
                                            line=call.pos[1], note=self.result.log.append,
@@ -357,10 +370,19 @@ class Evaluator(Expressions):
 
     def _builtin_site(self, call: ast.ModuleCall) -> tuple:
         """What a builtin instantiation needs of its place, made once per call site: (the call, kept
-        alive for its id; warn; deprecate_here; its file's folder; its argument names as written)."""
+        alive for its id; warn; deprecate_here; its file's folder; its argument names as written;
+        their matching to the module's PARAMETERS, or None for a module not there)."""
         pos = call.pos
+        written = tuple(arg.name for arg in call.args)
+        spec = PARAMETERS.get(call.name, MISSING)
+        if spec is MISSING:
+            matching = None
+        elif spec is None:  # a module that never reads its arguments
+            matching = match((), ())
+        else:
+            matching = match(written, spec[0], frozenset(spec[0] + spec[1]))
         return (call, self.warner(pos), lambda message: self.deprecate(message, pos),
-                self.call_directory(pos), tuple(arg.name for arg in call.args))
+                self.call_directory(pos), written, matching)
 
     def user_module(self, user: UserModule, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         definition = user.definition

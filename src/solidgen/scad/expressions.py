@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 from solidgen.scad import ast, utf8
+from solidgen.scad.argument_order import match
 from solidgen.scad.compiled import Compiler
 from solidgen.scad.context import MISSING, Scope
 from solidgen.scad.limits import MAX_MODULE_DEPTH, MAX_RANGE
@@ -69,10 +70,12 @@ class Expressions:
         self._directories: dict[str, Path | None] = {}  # file name -> call_directory()
         self._builtins: dict[str, Callable[..., Value]] | None = None
         self._tail_calls: dict[int, tuple] = {}  # id(args) of tail calls bound once (see tail_bound)
+        self._tail_defaults: dict[int, tuple] = {}  # id(args) -> (args, the defaults it leaves out)
         self.compiled = Compiler(self, _EXPR)  # node -> closure (solidgen.scad.compiled)
         self._closures = self.compiled.cache
-        self._param_specs: dict[int, tuple] = {}  # id(parameter tuple) -> bind()'s view of it
+        self._bindings: dict[tuple, tuple] = {}  # (id(args), id(params), quiet) -> bind()'s matching of them
         self.function_names: set[str] = set()  # every name some scope defines a function by (see define)
+        self.function_defs: dict[str, dict[int, ast.FunctionDef]] = {}  # such a name -> its definitions by id
         # every plain name some scope may hold a variable of, added before any scope can bind it
         # (assignments, parameters, named arguments, let and loop variables, -D defines): a call
         # of another name need not look for a variable holding a function literal
@@ -168,56 +171,42 @@ class Expressions:
                 named[arg.name] = value
         return positional, named
 
-    def resolve_arguments(self, pairs: Iterable[tuple[str | None, Value]], names: tuple[str, ...],
-                          pos: ast.Pos, quiet: bool, caller: Scope) -> tuple[list[Value], dict[str, Value]]:
-        """A user call's (name or None, value) arguments, in the order written, as OpenSCAD 2021.01
-        resolves them against the parameter `names`: a positional argument takes the next
-        parameter, a named one its name, the later winning. Its warnings (none where `quiet`)
-        come in the same order: surplus positional arguments (once), a name that is no parameter,
-        a name already given, by name or by position. Returns the positional values and the
-        named ones still standing."""
-        positional: list[Value] = []
-        named: dict[str, Value] = {}
-        for name, value in pairs:
-            if name is None:
-                positional.append(value)
-                if len(positional) <= len(names):
-                    named.pop(names[len(positional) - 1], None)
-                elif len(positional) == len(names) + 1 and not quiet:
-                    self.warn("Too many unnamed arguments supplied", pos, self.library_dir(caller))
-                continue
-            if not quiet:
-                if name not in names and name[0] != "$":
-                    self.warn(f"variable {name} not specified as parameter", pos, self.library_dir(caller))
-                if name in named or name in names[:len(positional)]:
-                    self.warn(f"argument {name} supplied more than once", pos)
-            named[name] = value
-        return positional, named
-
     def bind(self, params: tuple, args: tuple[ast.Argument, ...], caller: Scope, frame: Scope,
              pos: ast.Pos, quiet: bool = False) -> None:
-        """Bind call arguments to parameters in `frame` as OpenSCAD does, with its warnings
-        (none where `quiet`: a tail call bound before)."""
-        spec = self._param_specs.get(id(params))
-        if spec is None:  # (params kept alive, names, (name, default) pairs), once per definition
-            pairs = tuple((p if isinstance(p, tuple) else (p.name, p.default)) for p in params)
-            spec = self._param_specs[id(params)] = (params, tuple(name for name, _ in pairs), pairs)
-            self.variable_names.update(spec[1])
-        names = spec[1]
-        positional, named = self.resolve_arguments(((arg.name, self.expr(arg.value, caller)) for arg in args),
-                                                   names, pos, quiet, caller)
-        if named:
-            self.variable_names.update(named)
+        """Bind call arguments to parameters in `frame` as OpenSCAD 2021.01 does: every parameter's
+        default first (evaluated in the definition's scope), then the arguments matched (with its
+        warnings; none where `quiet`: a tail call bound before) and evaluated in its order."""
+        key = (id(args), id(params), quiet)
+        ready = self._bindings.get(key)
+        if ready is None:  # matched once per call site and definition
+            ready_params = self.compiled.parameters(params)
+            matched = match(tuple(arg.name for arg in args), ready_params.names, None, quiet)
+            steps = tuple((name, self.compiled(args[index].value)) for name, index in matched.evaluate)
+            self.variable_names.update(name for name, _ in steps)
+            ready = self._bindings[key] = (args, params, ready_params.pairs, matched.warnings, steps)
+        _, _, pairs, warnings, steps = ready
+        home = frame.parent if frame.parent is not None else frame  # defaults see the definition's scope
+        defaults = [(name, UNDEF if default is None else default(home)) for name, default in pairs]
+        for message in warnings:
+            if message.startswith("argument "):
+                self.warn(message, pos)
+            else:
+                self.warn(message, pos, self.library_dir(caller))
+        values = [(name, closure(caller)) for name, closure in steps]
         if self.libraries and frame.parent is not None:
             self.enter_library(frame, frame.parent, caller)
-        frame_vars = frame.vars
-        for name, value in zip(names, positional):
-            frame_vars[name] = value
-        frame_vars.update(named)
-        home = frame.parent if frame.parent is not None else frame  # defaults see the definition's scope
-        for name, default in spec[2]:
-            if name not in frame_vars:
-                frame_vars[name] = UNDEF if default is None else self.expr(default, home)
+        frame.vars.update(defaults)
+        frame.vars.update(values)
+
+    def tail_defaults(self, args: tuple[ast.Argument, ...], left_out: tuple, scope: Scope) -> dict[str, Value]:
+        """The values of the parameters tail call `args` leaves out ((name, default closure or None)
+        pairs), evaluated in `scope`, where the call is, the first time it runs and kept for good
+        (OpenSCAD 2021.01's FunctionCall::defaultArguments); a fresh dict each time."""
+        entry = self._tail_defaults.get(id(args))
+        if entry is None:
+            values = {name: UNDEF if default is None else default(scope) for name, default in left_out}
+            entry = self._tail_defaults[id(args)] = (args, values)  # args: keeps the id its own
+        return dict(entry[1])
 
     def enter_library(self, frame: Scope, definition: Scope, caller: Scope) -> None:
         """A call from outside into a used library sees the library's top-level `$` variables

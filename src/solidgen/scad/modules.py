@@ -43,16 +43,24 @@ class BuiltinCall:
     line: int = 0  # the call's line (OpenSCAD names it when an imported file is missing)
     # the argument names in the order written (None: positional); None: positional ones, then `kwargs`
     written: tuple[str | None, ...] | None = None
+    bound: dict[str, Value] | None = None  # the arguments matched to parameters before they were evaluated
 
     def bind(self, *names: str, also: tuple[str, ...] = ()) -> dict[str, Value]:
         """The arguments bound to parameters as OpenSCAD 2021.01 binds them ($ names left out).
 
-        In the order written, a positional argument takes the next of `names` and a named one its
-        name, the later winning: `cube(1, size=2)` is size 2, `cube(size=2, 1)` size 1. As
-        OpenSCAD, warns of surplus positional arguments, of names neither in `names` nor in `also`
-        (the parameters that are named only), and of a name given after a positional argument
+        An OpenSCAD builtin's call comes bound already (`bound`: the evaluator matches its arguments
+        against PARAMETERS before evaluating them, see argument_order). Otherwise (solidgen's own
+        modules) the arguments are bound here against `names` (and `also`, the parameters that are
+        named only), in the order written: a positional argument takes the next of `names` and a
+        named one its name, the later winning. As OpenSCAD, this warns of surplus positional
+        arguments, of names that are no parameter, and of a name given after a positional argument
         took it ("supplied more than once"; one named twice is warned of as the arguments are read).
         """
+        if self.bound is not None:
+            self.params = self.bound
+            return self.bound
+        if not names:
+            names, also = PARAMETERS[self.name]
         warn = self.warn_args or self.warn
         written = self.written
         if written is None:
@@ -150,7 +158,7 @@ def _size(call: BuiltinCall, value: Value, n: int, what: str) -> tuple[float, ..
 
 
 def cube(call: BuiltinCall) -> N.Node:
-    p = call.bind("size", "center")
+    p = call.bind()
     _primitive_specials(call)
     size = _size(call, p.get("size", UNDEF), 3, "vec3")
     if call.check_ranges and not all(_positive(x) for x in size):
@@ -159,7 +167,7 @@ def cube(call: BuiltinCall) -> N.Node:
 
 
 def square(call: BuiltinCall) -> N.Node:
-    p = call.bind("size", "center")
+    p = call.bind()
     _primitive_specials(call)
     size = _size(call, p.get("size", UNDEF), 2, "vec2")
     if call.check_ranges and not all(_positive(x) for x in size):
@@ -178,7 +186,7 @@ def _radius(call: BuiltinCall, p: dict[str, Value], r: str, d: str) -> float | N
 
 
 def sphere(call: BuiltinCall) -> N.Node:
-    p = call.bind("r", also=("d",))
+    p = call.bind()
     specials = _primitive_specials(call)
     r = _radius(call, p, "r", "d")
     if call.check_ranges and r is not None and not _positive(r):
@@ -187,7 +195,7 @@ def sphere(call: BuiltinCall) -> N.Node:
 
 
 def circle(call: BuiltinCall) -> N.Node:
-    p = call.bind("r", also=("d",))
+    p = call.bind()
     specials = _primitive_specials(call)
     r = _radius(call, p, "r", "d")
     if call.check_ranges and r is not None and not _positive(r):
@@ -196,7 +204,7 @@ def circle(call: BuiltinCall) -> N.Node:
 
 
 def cylinder(call: BuiltinCall) -> N.Node:
-    p = call.bind("h", "r1", "r2", "center", also=("r", "d", "d1", "d2"))
+    p = call.bind()
     specials = _primitive_specials(call)
     h = num(p.get("h", UNDEF))
     base = _radius(call, p, "r", "d")
@@ -245,7 +253,7 @@ def _convexity(value: Value, default: int = 1) -> int:
 
 
 def polyhedron(call: BuiltinCall) -> N.Node | None:
-    p = call.bind("points", "faces", "convexity", also=("triangles",))
+    p = call.bind()
     _primitive_specials(call)
     points = _points(p.get("points", UNDEF), 3)
     faces_value = p.get("faces", UNDEF)
@@ -274,7 +282,7 @@ def _unconvertible_point(call: BuiltinCall, points: Value) -> str:
 
 
 def polygon(call: BuiltinCall) -> N.Node | None:
-    p = call.bind("points", "paths", "convexity")
+    p = call.bind()
     _primitive_specials(call)
     points = _points(p.get("points", UNDEF), 2)
     if points is not None and not all(len(q) == 2 and all(map(math.isfinite, q)) for q in p["points"]):
@@ -330,7 +338,7 @@ def _op(make: Callable[..., N.Node]) -> Callable[[BuiltinCall], N.Node]:
 
 
 def translate(call: BuiltinCall) -> N.Node:
-    v = call.bind("v").get("v", UNDEF)
+    v = call.bind().get("v", UNDEF)
     found = vec(v, 3) or ((vec(v, 2) or ()) and vec(v, 2) + (0.0,))
     if not found or not all(map(math.isfinite, found)):  # OpenSCAD then leaves the children in place
         call.warn(f"Unable to convert translate({call.show(v)}) parameter to a vec3 or vec2 of numbers")
@@ -339,7 +347,7 @@ def translate(call: BuiltinCall) -> N.Node:
 
 
 def rotate(call: BuiltinCall) -> N.Node:
-    p = call.bind("a", "v")
+    p = call.bind()
     a, v = p.get("a", UNDEF), p.get("v", UNDEF)
     if isinstance(a, tuple):
         # OpenSCAD reads z, y, x in turn into one variable: an unreadable angle repeats the last good one
@@ -368,7 +376,7 @@ def rotate(call: BuiltinCall) -> N.Node:
 
 
 def scale(call: BuiltinCall) -> N.Node:
-    v = call.bind("v").get("v", UNDEF)
+    v = call.bind().get("v", UNDEF)
     if isinstance(v, float):
         factors = (v, v, v)
     elif vec(v, 3) is not None:
@@ -385,7 +393,7 @@ def scale(call: BuiltinCall) -> N.Node:
 
 
 def mirror(call: BuiltinCall) -> N.Node:
-    v = call.bind("v").get("v", UNDEF)
+    v = call.bind().get("v", UNDEF)
     if vec(v, 3) is None and vec(v, 2) is None:
         call.warn(f"Unable to convert mirror({call.show(v)}) parameter to a vec3 or vec2 of numbers")
     normal = vec(v, 3) or ((vec(v, 2) or ()) and vec(v, 2) + (0.0,)) or (1.0, 0.0, 0.0)
@@ -395,7 +403,7 @@ def mirror(call: BuiltinCall) -> N.Node:
 
 
 def multmatrix(call: BuiltinCall) -> N.Node:
-    m = call.bind("m").get("m", UNDEF)
+    m = call.bind().get("m", UNDEF)
     rows = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
     if isinstance(m, tuple):
         for i, row in enumerate(m[:4]):
@@ -407,7 +415,7 @@ def multmatrix(call: BuiltinCall) -> N.Node:
 
 
 def color(call: BuiltinCall) -> N.Node:
-    p = call.bind("c", "alpha")
+    p = call.bind()
     c, alpha = p.get("c", UNDEF), p.get("alpha", UNDEF)
     rgba = [-1.0, -1.0, -1.0, 1.0]  # OpenSCAD's "no colour"
     if isinstance(c, tuple):
@@ -428,7 +436,7 @@ def color(call: BuiltinCall) -> N.Node:
 
 
 def resize(call: BuiltinCall) -> N.Node:
-    p = call.bind("newsize", "auto", "convexity")
+    p = call.bind()
     size = p.get("newsize", UNDEF)
     if isinstance(size, tuple):  # OpenSCAD 2021.01 reads only a vector here; a number is [0, 0, 0]
         newsize = tuple((x if isinstance(x, float) else 0.0) for x in size[:3]) + (0.0,) * (3 - min(len(size), 3))
@@ -443,11 +451,15 @@ def resize(call: BuiltinCall) -> N.Node:
 
 def _file_child(call: BuiltinCall, p: dict[str, Value]) -> tuple[N.Node, ...]:
     """The deprecated `file=` of the extrusions, read as the child import() it stands for."""
-    file = _file(call, p.get("file", UNDEF))
-    if file is None:
+    value = p.get("file", UNDEF)
+    file = _file(call, value)
+    # rotate_extrude says so of any file given, linear_extrude only of one it reads as a name
+    if file is None and (value is UNDEF or "rotate" not in call.name):
         return ()
     call.deprecate(f"Support for reading files in {call.name} will be removed in future releases. "
                    "Use a child import() instead.")
+    if file is None:
+        return ()
     layer, origin, factor = p.get("layer", UNDEF), vec(p.get("origin", UNDEF), 2), num(p.get("scale", UNDEF))
     node = api.load(file, layer=layer if isinstance(layer, str) else "", origin=origin or (0.0, 0.0),
                     scale=1.0 if factor is None else factor, **_specials(call))
@@ -455,8 +467,7 @@ def _file_child(call: BuiltinCall, p: dict[str, Value]) -> tuple[N.Node, ...]:
 
 
 def linear_extrude(call: BuiltinCall) -> N.Node:
-    p = call.bind("file", "layer", "height", "origin", "scale", "center", "twist", "slices",
-                  also=("convexity",))
+    p = call.bind()
     height = _finite(p.get("height", UNDEF))
     if height is None and call.args and _finite(call.args[0]) is not None:
         height = call.args[0]  # OpenSCAD takes a leading number as the height, not the file
@@ -468,8 +479,8 @@ def linear_extrude(call: BuiltinCall) -> N.Node:
         call.warn(f"linear_extrude(..., origin={call.show(origin)}) could not be converted")
     factors = (s, s) if _finite(s) is not None else (vec(s, 2) if _finite_pair(s) else (1.0, 1.0))
     factors = tuple(max(f, 0.0) for f in factors)
-    if origin is not UNDEF and s is not UNDEF and not (_finite_pair(s) or num(s) is not None and math.isfinite(s)):
-        # OpenSCAD 2021.01 checks the scale only when an origin is given
+    if origin is not UNDEF and not (_finite_pair(s) or num(s) is not None and math.isfinite(s)):
+        # OpenSCAD 2021.01 checks the scale only when an origin is given (undef fails it then)
         call.warn(f"linear_extrude(..., scale={call.show(s)}) could not be converted")
     sp = _specials(call)
     children = _file_child(call, p) or call.children
@@ -480,7 +491,7 @@ def linear_extrude(call: BuiltinCall) -> N.Node:
 
 
 def rotate_extrude(call: BuiltinCall) -> N.Node:
-    p = call.bind("file", "layer", "origin", "scale", "convexity", "angle")
+    p = call.bind()
     origin = p.get("origin", UNDEF)
     if origin is not UNDEF and not _finite_pair(origin):
         call.warn(f"rotate_extrude(..., origin={call.show(origin)}) could not be converted")
@@ -492,7 +503,7 @@ def rotate_extrude(call: BuiltinCall) -> N.Node:
 
 
 def offset(call: BuiltinCall) -> N.Node:
-    p = call.bind("r", "delta", "chamfer")
+    p = call.bind()
     r, delta = num(p.get("r", UNDEF)), num(p.get("delta", UNDEF))
     if r is None and delta is not None:
         return api.offset(call.children, delta=delta if math.isfinite(delta) else 1.0,
@@ -502,23 +513,23 @@ def offset(call: BuiltinCall) -> N.Node:
 
 
 def projection(call: BuiltinCall) -> N.Node:
-    p = call.bind("cut", "convexity")
+    p = call.bind()
     return N.Projection(cut=_flag(p.get("cut")), convexity=_convexity(p.get("convexity", UNDEF), 0),
                         children=call.children)
 
 
 def render(call: BuiltinCall) -> N.Node:
-    return api.render(call.children, convexity=_convexity(call.bind("convexity").get("convexity", UNDEF)))
+    return api.render(call.children, convexity=_convexity(call.bind().get("convexity", UNDEF)))
 
 
 def minkowski(call: BuiltinCall) -> N.Node:
-    return api.minkowski(call.children, convexity=_convexity(call.bind("convexity").get("convexity", UNDEF), 0))
+    return api.minkowski(call.children, convexity=_convexity(call.bind().get("convexity", UNDEF), 0))
 
 
 def text(call: BuiltinCall) -> N.Node:
     from solidgen.geom.text import HALIGNS, VALIGNS  # the text machinery only where text() is used
 
-    p = call.bind("text", "size", "font", "direction", "language", "script", "halign", "valign", "spacing")
+    p = call.bind()
 
     def word(name: str, default: str | None) -> str | None:
         value = p.get(name, UNDEF)
@@ -558,8 +569,7 @@ def _file(call: BuiltinCall, value: Value) -> str | None:
 
 
 def import_(call: BuiltinCall) -> N.Node | None:
-    p = call.bind("file", "layer", "convexity", "origin", "scale", also=("filename", "layername", "width",
-                                                                        "height", "center", "dpi"))
+    p = call.bind()
     for old, new in (("filename", "file"), ("layername", "layer")):
         if p.get(new, UNDEF) is UNDEF and p.get(old, UNDEF) is not UNDEF:
             call.deprecate(f"{old}= is deprecated. Please use {new}=")
@@ -586,7 +596,7 @@ def import_(call: BuiltinCall) -> N.Node | None:
 
 
 def surface(call: BuiltinCall) -> N.Node | None:
-    p = call.bind("file", "center", "invert", "convexity")
+    p = call.bind()
     file = _file(call, p.get("file", UNDEF))
     if file is None:  # kept in the tree as OpenSCAD does; it reads as nothing
         return N.Surface(file="", center=_flag(p.get("center")), invert=_flag(p.get("invert")))
@@ -605,6 +615,40 @@ BUILTIN_MODULES: dict[str, Callable[[BuiltinCall], N.Node | None]] = {
     "projection": projection,
     "text": text, "import": import_, "surface": surface,
 }
+# OpenSCAD 2021.01's parameters of each builtin module: (positional, named only). A call's arguments
+# are matched against them before any is evaluated (solidgen.scad.argument_order). None: the module
+# never looks at its arguments, so OpenSCAD evaluates none of them, `$` ones included.
+PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]] | None] = {
+    "cube": (("size", "center"), ()),
+    "square": (("size", "center"), ()),
+    "sphere": (("r",), ("d",)),
+    "circle": (("r",), ("d",)),
+    "cylinder": (("h", "r1", "r2", "center"), ("r", "d", "d1", "d2")),
+    "polyhedron": (("points", "faces", "convexity"), ("triangles",)),
+    "polygon": (("points", "paths", "convexity"), ()),
+    "group": None, "union": None, "difference": None, "intersection": None,
+    "hull": ((), ()),
+    "render": (("convexity",), ()),
+    "minkowski": (("convexity",), ()),
+    "translate": (("v",), ()),
+    "rotate": (("a", "v"), ()),
+    "scale": (("v",), ()),
+    "mirror": (("v",), ()),
+    "multmatrix": (("m",), ()),
+    "color": (("c", "alpha"), ()),
+    "resize": (("newsize", "auto", "convexity"), ()),
+    "linear_extrude": (("file", "layer", "height", "origin", "scale", "center", "twist", "slices"),
+                       ("convexity",)),
+    "rotate_extrude": (("file", "layer", "origin", "scale", "convexity", "angle"), ()),
+    "offset": (("r", "delta", "chamfer"), ()),
+    "projection": (("cut", "convexity"), ()),
+    "text": (("text", "size", "font", "direction", "language", "script", "halign", "valign", "spacing"), ()),
+    "import": (("file", "layer", "convexity", "origin", "scale"),
+               ("filename", "layername", "width", "height", "center", "dpi")),
+    "surface": (("file", "center", "invert", "convexity"), ()),
+}
+
+
 def _deprecated(target: str, replacement: str) -> Callable[[BuiltinCall], N.Node | None]:
     """One of OpenSCAD's deprecated module names: its DEPRECATED line, then the module it became."""
     def make(call: BuiltinCall) -> N.Node | None:
@@ -621,6 +665,10 @@ BUILTIN_MODULES.update({
     "import_off": _deprecated("import", "import"),
     "import_dxf": _deprecated("import", "import"),
 })
+PARAMETERS.update({"dxf_linear_extrude": PARAMETERS["linear_extrude"],
+                   "dxf_rotate_extrude": PARAMETERS["rotate_extrude"],
+                   "import_stl": PARAMETERS["import"], "import_off": PARAMETERS["import"],
+                   "import_dxf": PARAMETERS["import"]})
 BUILTIN_MODULES.update({name: lazy_module(target) for name, target in EXTENSION_MODULES.items()})
 
 
