@@ -329,22 +329,21 @@ class Evaluator(Expressions):
         site = self._builtin_sites.get(id(call))
         if site is None:
             site = self._builtin_sites[id(call)] = self._builtin_site(call)
-        _, warn, deprecate_here, directory, written, matching = site
+        _, warn, deprecate_here, directory, written, matching, steps, positional, specials = site
         warn_args = self.local_warner(call.pos, scope) if self.libraries else warn
         bound = None
         if matching is None:  # solidgen's own modules: evaluated as written, bound by the module
             args, kwargs = self.arguments(call.args, scope, call.pos)
+            specials = [key for key in kwargs if key[0] == "$"]
         else:  # matched first, then evaluated in OpenSCAD's order (see argument_order)
             for message in matching.warnings:
                 (warn if message.startswith("argument ") else warn_args)(message)
-            arguments = call.args
-            kwargs = {key: self.expr(arguments[index].value, scope) for key, index in matching.evaluate}
-            args = [kwargs[key] for key, index in sorted(matching.evaluate, key=lambda pair: pair[1])
-                    if arguments[index].name is None]
-            bound = {key: value for key, value in kwargs.items() if key[0] != "$"}
+            kwargs = {key: closure(scope) for key, closure in steps}
+            args = [kwargs[key] for key in positional]
+            bound = {key: value for key, value in kwargs.items() if key[0] != "$"} if specials else kwargs
         self.stack.append(call.name)
         try:
-            inner = Scope(parent=scope, vars={k: v for k, v in kwargs.items() if k[0] == "$"} if kwargs else None)
+            inner = Scope(parent=scope, vars={key: kwargs[key] for key in specials} if specials else None)
             log, later = self.result.log, None
             if call.name in PRIMITIVES:
                 children = ()
@@ -371,18 +370,22 @@ class Evaluator(Expressions):
     def _builtin_site(self, call: ast.ModuleCall) -> tuple:
         """What a builtin instantiation needs of its place, made once per call site: (the call, kept
         alive for its id; warn; deprecate_here; its file's folder; its argument names as written;
-        their matching to the module's PARAMETERS, or None for a module not there)."""
+        their matching to the module's PARAMETERS, or None for a module not there; the (key,
+        closure) pairs in evaluation order; the positional arguments' keys as written; the `$` keys)."""
         pos = call.pos
         written = tuple(arg.name for arg in call.args)
         spec = PARAMETERS.get(call.name, MISSING)
         if spec is MISSING:
-            matching = None
-        elif spec is None:  # a module that never reads its arguments
-            matching = match((), ())
-        else:
-            matching = match(written, spec[0], frozenset(spec[0] + spec[1]))
+            return (call, self.warner(pos), lambda message: self.deprecate(message, pos),
+                    self.call_directory(pos), written, None, (), (), ())
+        # None: a module that never reads its arguments
+        matching = match((), ()) if spec is None else match(written, spec[0], frozenset(spec[0] + spec[1]))
+        steps = tuple((key, self.compiled(call.args[index].value)) for key, index in matching.evaluate)
+        positional = tuple(key for key, index in sorted(matching.evaluate, key=lambda pair: pair[1])
+                           if written[index] is None)
+        specials = tuple(key for key, _ in matching.evaluate if key[0] == "$")
         return (call, self.warner(pos), lambda message: self.deprecate(message, pos),
-                self.call_directory(pos), written, matching)
+                self.call_directory(pos), written, matching, steps, positional, specials)
 
     def user_module(self, user: UserModule, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         definition = user.definition
