@@ -38,9 +38,9 @@ def number(x: float) -> str:
     padding; trailing zeros dropped; -0 prints as 0; inf, -inf and nan. The
     dump writes polygon and polyhedron points and multmatrix this way.
     """
-    x = float(x)
-    text = _NUMBER_TEXTS.get(x)  # equal floats print alike (0 and -0 both as 0)
+    text = _NUMBER_TEXTS.get(x)  # equal numbers print alike (0 and -0 both as 0; 1 as 1.0)
     if text is None:
+        x = float(x)
         text = _number_text(x)
         if len(_NUMBER_TEXTS) < _NUMBER_TEXTS_HELD:
             _NUMBER_TEXTS[x] = text
@@ -123,6 +123,21 @@ def fmt_value(value: Any) -> str:
     return _format(value, number)
 
 
+_MATRIX_TEXTS: dict[tuple, str] = {}  # _matrix_text()'s answers: a tree repeats its transforms
+
+
+def _matrix_text(matrix: tuple) -> str:
+    """`fmt_value` of a multmatrix's rows (the commonest line of a dump), kept for the next equal one."""
+    text = _MATRIX_TEXTS.get(matrix)
+    if text is None:
+        num = number
+        text = "[" + ", ".join(["[" + ", ".join([num(v) if type(v) is float else _format(v, num) for v in row])
+                                + "]" for row in matrix]) + "]"
+        if len(_MATRIX_TEXTS) < _NUMBER_TEXTS_HELD:
+            _MATRIX_TEXTS[matrix] = text
+    return text
+
+
 def _special(node: Any, *, clamped: bool = False) -> str:
     """$fn, $fa, $fs; a primitive's $fa and $fs as OpenSCAD clamps them (extrusions keep theirs)."""
     fa, fs = (max(node.fa, F_MINIMUM), max(node.fs, F_MINIMUM)) if clamped else (node.fa, node.fs)
@@ -133,7 +148,7 @@ def _args(node: N.Node, folder: str | None = None) -> str:
     """The text between the parentheses of `node`'s dump line (files named relative to `folder`)."""
     kind = type(node)
     if kind is N.MultMatrix:  # the two most common nodes of a .scad tree first
-        return fmt_value(node.matrix)
+        return _matrix_text(node.matrix)
     if kind is N.Group:
         return ""
     if isinstance(node, N.Unreadable):
