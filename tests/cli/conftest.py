@@ -35,3 +35,20 @@ def render_cli(render_status, capsys) -> Callable[[list[str], Path], tuple[int, 
         code = render_status(args, cwd)
         return code, capsys.readouterr().err
     return run
+
+
+@pytest.fixture
+def echo_text(tmp_path, render_cli, monkeypatch) -> Callable[[str, str, str], str]:
+    """`echo_text(name, source, codegen)`: the .echo `solidgen render` writes for `source` (saved as
+    NAME.scad), through the closures alone (codegen "closures") or through code generated from each
+    function's first call ("generated"); the run must exit 0."""
+    from solidgen.scad import codegen as generator
+
+    def run(name: str, source: str, codegen: str) -> str:
+        monkeypatch.setenv("SOLIDGEN_NO_CODEGEN", "1" if codegen == "closures" else "0")
+        monkeypatch.setattr(generator, "GENERATE_AFTER", 1)
+        (tmp_path / f"{name}.scad").write_text(source)
+        code, _ = render_cli(["-o", f"{name}.echo", f"{name}.scad"], tmp_path)
+        assert code == 0
+        return (tmp_path / f"{name}.echo").read_text()
+    return run

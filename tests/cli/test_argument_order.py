@@ -10,8 +10,6 @@ from pathlib import Path
 
 import pytest
 
-from solidgen.scad import codegen as generator
-
 CASES = {
     'direct_calls': (
         'function p(a, b, c = 1) = [a, b, c];\n'
@@ -259,15 +257,9 @@ CASES = {
 
 @pytest.mark.parametrize("codegen", ["closures", "generated"])
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_the_order_openscad_evaluates_in(tmp_path: Path, render_cli, monkeypatch: pytest.MonkeyPatch, name: str,
-                                         codegen: str) -> None:
-    monkeypatch.setenv("SOLIDGEN_NO_CODEGEN", "1" if codegen == "closures" else "0")
-    monkeypatch.setattr(generator, "GENERATE_AFTER", 1)  # each function's code from its first call
+def test_the_order_openscad_evaluates_in(echo_text, name: str, codegen: str) -> None:
     source, expected = CASES[name]
-    (tmp_path / f"{name}.scad").write_text(source)
-    code, _ = render_cli(["-o", f"{name}.echo", f"{name}.scad"], tmp_path)
-    assert code == 0
-    assert (tmp_path / f"{name}.echo").read_text() == expected
+    assert echo_text(name, source, codegen) == expected
 
 
 def test_csg_operations_read_no_argument(tmp_path: Path, render_cli) -> None:

@@ -9,8 +9,6 @@ from pathlib import Path
 
 import pytest
 
-from solidgen.scad import codegen as generator
-
 
 def _trace(file: str, *frames: tuple[str, int]) -> str:
     return "".join(f"TRACE: called by '{name}' in file {file}, line {line}\n" for name, line in frames)
@@ -58,14 +56,9 @@ CASES = {
 
 @pytest.mark.parametrize("codegen", ["closures", "generated"])
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_an_errors_trace(tmp_path: Path, render_cli, monkeypatch: pytest.MonkeyPatch, name: str,
-                         codegen: str) -> None:
-    monkeypatch.setenv("SOLIDGEN_NO_CODEGEN", "1" if codegen == "closures" else "0")
-    monkeypatch.setattr(generator, "GENERATE_AFTER", 1)  # each function's code from its first call
+def test_an_errors_trace(echo_text, name: str, codegen: str) -> None:
     source, expected = CASES[name]
-    (tmp_path / f"{name}.scad").write_text(source)
-    code, _ = render_cli(["-o", f"{name}.echo", f"{name}.scad"], tmp_path)
-    assert code == 0 and (tmp_path / f"{name}.echo").read_text() == expected
+    assert echo_text(name, source, codegen) == expected
 
 
 def test_a_hard_warnings_trace(tmp_path: Path, render_cli) -> None:
