@@ -4,8 +4,8 @@ PROGRAMS holds what OpenSCAD 2021.01 gave for each (`openscad -o out.csg prog.sc
 in the program's folder): the ECHO lines, and the line count and SHA-256 prefix
 of its ECHO/WARNING/DEPRECATED lines (the library's folder written `<lib>/`) and
 of its .csg dump. KNOWN_DIFFERENT lists
-the programs we do not reproduce yet, with the reason; the slow test runs the
-binary again where it is installed.
+the programs we do not reproduce yet, with the reason (none now); the slow test runs the
+binary again where it is installed and checks that exactly those differ.
 """
 
 from __future__ import annotations
@@ -322,13 +322,6 @@ def test_program_matches_recorded(name: str, tmp_path: Path) -> None:
     log, csg = ours(name, tmp_path)
     assert [line for line in log if line.startswith("ECHO:")] == PROGRAMS[name]["echo"]
     assert matches(name, log, csg)
-
-
-@needs_mcad
-@pytest.mark.parametrize("name", sorted(KNOWN_DIFFERENT))
-def test_known_different_still_differs(name: str, tmp_path: Path) -> None:
-    # when one of these starts to match, move it out of KNOWN_DIFFERENT
-    assert not matches(name, *ours(name, tmp_path))
 
 
 @pytest.mark.slow
