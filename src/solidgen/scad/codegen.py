@@ -57,8 +57,8 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from solidgen.scad import ast
-from solidgen.scad.argument_order import iteration_order
 from solidgen.scad import operators as ops
+from solidgen.scad.argument_order import iteration_order
 from solidgen.scad.code_cache import compiled
 from solidgen.scad.context import MISSING, LocalScope, Scope, UserFunction
 from solidgen.scad.limits import MAX_DEPTH, MAX_RANGE, MAX_TAIL_CALLS
@@ -75,6 +75,18 @@ _BUILTIN: Any = object()  # a call site's target: the builtin, generated inline
 _SHORT = 16  # loops over [0:n-1] up to this long use one tuple of the values
 _FAST = frozenset(("+", "-", "*", "<", "<=", ">", ">="))
 _COMPREHENSIONS = (ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC)
+
+
+def silent(e: Any) -> bool:
+    """Whether evaluating `e` can neither warn nor echo (a literal), so when it is evaluated cannot show."""
+    kind = type(e)
+    if kind in (ast.Number, ast.String, ast.Bool, ast.Undef, ast.FunctionLiteral):
+        return True
+    if kind is ast.UnaryOp:
+        return e.op in "+-" and type(e.operand) is ast.Number
+    if kind is ast.Vector:
+        return all(silent(item) for item in e.items)
+    return False
 
 
 def loud_defaults(target: Any, scope: Scope) -> bool:
@@ -340,7 +352,6 @@ def _loops(e: Any) -> bool:
 
 def _plain_default(e: Any) -> bool:
     """A default whose evaluation can only warn of an unknown variable: none, a literal or a variable."""
-    from solidgen.scad.compiled import silent
     return e is None or silent(e) or (type(e) is ast.Var and not e.name.startswith("$"))
 
 
@@ -485,7 +496,6 @@ class _Writer:
         scope as Compiler.bind does (undef where it has none), at the call's depth. A default that
         could warn or echo is evaluated whether the call gives the parameter or not, as OpenSCAD
         evaluates every default (here after the arguments, there before them)."""
-        from solidgen.scad.compiled import silent
         for param, default in zip(self.params, self.defaults):
             if default is None or silent(default):
                 value = "_UNDEF" if default is None else self.expr(default, {}, "_d")

@@ -40,7 +40,7 @@ from solidgen.scad import ast
 from solidgen.scad import operators as ops
 from solidgen.scad import utf8
 from solidgen.scad.argument_order import match
-from solidgen.scad.codegen import Generator, loud_defaults
+from solidgen.scad.codegen import Generator, loud_defaults, silent
 from solidgen.scad.context import MISSING, LocalScope, Scope
 from solidgen.scad.limits import MAX_DEPTH, MAX_LOOP, MAX_TAIL_CALLS
 from solidgen.scad.runtime_errors import add_frame
@@ -149,18 +149,6 @@ class Site:
                 # a tail call's: those it leaves out
                 tuple((name, default) for name, default in params.pairs if name not in given))
         return found
-
-
-def silent(e: Any) -> bool:
-    """Whether evaluating `e` can neither warn nor echo (a literal), so when it is evaluated cannot show."""
-    kind = type(e)
-    if kind in (ast.Number, ast.String, ast.Bool, ast.Undef, ast.FunctionLiteral):
-        return True
-    if kind is ast.UnaryOp:
-        return e.op in "+-" and type(e.operand) is ast.Number
-    if kind is ast.Vector:
-        return all(silent(item) for item in e.items)
-    return False
 
 
 def _values_in(closures: list[Closure], order: list[int]) -> Callable[[Scope], list[Value]]:

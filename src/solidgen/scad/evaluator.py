@@ -23,12 +23,12 @@ from typing import Any
 from solidgen import api
 from solidgen.csg import nodes as N
 from solidgen.scad import ast
+from solidgen.scad.argument_order import match
 from solidgen.scad.context import MISSING, SPECIAL_DEFAULTS, Scope, UserFunction, UserModule
 from solidgen.scad.errors import ScadSyntaxError
 from solidgen.scad.expressions import Expressions, message_place
 from solidgen.scad.loader import Loader, read_source
 from solidgen.scad.messages import MessageLog
-from solidgen.scad.argument_order import match
 from solidgen.scad.modules import BUILTIN_MODULES, PARAMETERS, PRIMITIVES, BuiltinCall, instantiate
 from solidgen.scad.parser import parse
 from solidgen.scad.runtime_errors import ScadRuntimeError
