@@ -163,6 +163,11 @@ def test_which_bodies_are_generated(monkeypatch: pytest.MonkeyPatch) -> None:
                                      monkeypatch)
     # a tail call may leave out parameters with defaults: the loop gives them their defaults
     assert _definition_generated("function f(x, n = 0) = x > 0 ? f(x - 1) : n;\necho(f(3));", "f", monkeypatch)
+    # a call naming an argument before positional ones, or naming one given by position, is the
+    # closures' to bind; the body around it is generated
+    for call in ("p(b = echo(1) x, echo(2) x)", "p(echo(1) x, a = echo(2) x)"):
+        assert _definition_generated(f"function p(a, b) = [a, b];\nfunction f(x) = {call};\necho(f(3));", "f",
+                                     monkeypatch)
 
 
 # ---------------------------------------------------------------- random bodies, both ways

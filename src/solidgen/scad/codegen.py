@@ -798,16 +798,21 @@ class _Writer:
         name = e.callee.name
         named = tuple(a.name for a in e.args if a.name is not None)
         builtin = name not in self.compiler.ev.function_names and self.inlines_builtin(e, env)
-        if not builtin and (len(set(named)) != len(named) or any(n.startswith("$") for n in named)):
-            return self.fallback(e, env, depth)  # warned of, or dynamic: the closures bind it
         count = len(e.args) - len(named)
+        if not builtin and (len(set(named)) != len(named) or any(n.startswith("$") for n in named)
+                            or any(a.name is not None for a in e.args[:count])):
+            # warned of, dynamic, or a name before a positional argument: the closures bind it
+            return self.fallback(e, env, depth)
         expected = None  # the parameter names the positional arguments are evaluated for, checked by _resolve
         if not builtin and sum(not self.pure(a.value, env) for a in e.args) > 1:
             guesses = {tuple(p[0] if isinstance(p, tuple) else p.name for p in definition.params)
                        for definition in self.compiler.ev.function_defs.get(name, {}).values()}
-            if len(guesses) != 1 or len(next(iter(guesses))) < count:
-                return self.fallback(e, env, depth)  # which parameters they are decides their order
-            expected = next(iter(guesses))[:count]
+            params = next(iter(guesses)) if len(guesses) == 1 else ()
+            if len(params) < count or set(named) & set(params[:count]):
+                # which parameters they are decides their order; a name given by position too
+                # replaces that argument, which is never evaluated
+                return self.fallback(e, env, depth)
+            expected = params[:count]
         k = self.sites
         self.sites += 1
         quiet = all(self.pure(a.value, env) for a in e.args)  # defaults may be evaluated after these
