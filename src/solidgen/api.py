@@ -121,7 +121,7 @@ def _nodes(items: Iterable[N.Node | Iterable[N.Node]]) -> tuple[N.Node, ...]:
 
 def cube(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
     """A box of `size` (a number or [x, y, z]) with a corner at the origin, or centred."""
-    return N.Cube(size=_vec(size, 3, "cube size"), center=bool(center))
+    return N.Cube.frozen(size=_vec(size, 3, "cube size"), center=bool(center))
 
 
 def cuboid(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
@@ -133,7 +133,7 @@ def sphere(r: Number | None = None, *, d: Number | None = None,
            fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     """A sphere tessellated exactly as OpenSCAD's (rings, no poles)."""
     fn, fa, fs = _primitive_special(fn, fa, fs)
-    return N.Sphere(r=_radius(r, d, 1.0), fn=fn, fa=fa, fs=fs)
+    return N.Sphere.frozen(r=_radius(r, d, 1.0), fn=fn, fa=fa, fs=fs)
 
 
 def cylinder(h: Number = 1, r1: Number | None = None, r2: Number | None = None,
@@ -151,7 +151,7 @@ def cylinder(h: Number = 1, r1: Number | None = None, r2: Number | None = None,
     top = _radius(r2, d2, base)
     if h < 0 or bottom < 0 or top < 0:
         raise InvalidArgument(f"cylinder needs h >= 0 and radii >= 0 (got h={h}, r1={bottom}, r2={top})")
-    return N.Cylinder(h=float(h), r1=bottom, r2=top, center=bool(center), fn=fn, fa=fa, fs=fs)
+    return N.Cylinder.frozen(h=float(h), r1=bottom, r2=top, center=bool(center), fn=fn, fa=fa, fs=fs)
 
 
 def cone(h: Number = 1, r1: Number = 1, r2: Number = 0, center: bool = False, **special: Number) -> N.Node:
@@ -220,11 +220,11 @@ def wedge(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
 def circle(r: Number | None = None, *, d: Number | None = None,
            fn: Number = 0, fa: Number = 12, fs: Number = 2) -> N.Node:
     fn, fa, fs = _primitive_special(fn, fa, fs)
-    return N.Circle(r=_radius(r, d, 1.0), fn=fn, fa=fa, fs=fs)
+    return N.Circle.frozen(r=_radius(r, d, 1.0), fn=fn, fa=fa, fs=fs)
 
 
 def square(size: Number | Sequence[Number] = 1, center: bool = False) -> N.Node:
-    return N.Square(size=_vec(size, 2, "square size"), center=bool(center))
+    return N.Square.frozen(size=_vec(size, 2, "square size"), center=bool(center))
 
 
 def polygon(points: Sequence[Sequence[Number]], paths: Sequence[Sequence[int]] | None = None, *,
@@ -273,7 +273,7 @@ def intersection(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
 
 
 def group(*nodes: N.Node | Iterable[N.Node]) -> N.Node:
-    return N.Group(children=_nodes(nodes))
+    return N.Group.frozen(_nodes(nodes))
 
 
 def render(*nodes: N.Node | Iterable[N.Node], convexity: int = 1) -> N.Node:
@@ -284,14 +284,14 @@ def render(*nodes: N.Node | Iterable[N.Node], convexity: int = 1) -> N.Node:
 
 
 def _matrix_node(m: np.ndarray, nodes: tuple) -> N.Node:
-    return N.MultMatrix(matrix=tuple(map(tuple, m.tolist())), children=_nodes(nodes))
+    return N.MultMatrix.frozen(_nodes(nodes), matrix=tuple(map(tuple, m.tolist())))
 
 
 def translate(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
     # written out, not through numpy: translations are the most common node of a .scad tree
     x, y, z = ([float(c) for c in v] + [0.0, 0.0, 0.0])[:3]
-    return N.MultMatrix(matrix=((1.0, 0.0, 0.0, x), (0.0, 1.0, 0.0, y), (0.0, 0.0, 1.0, z), (0.0, 0.0, 0.0, 1.0)),
-                        children=_nodes(nodes))
+    return N.MultMatrix.frozen(_nodes(nodes), matrix=((1.0, 0.0, 0.0, x), (0.0, 1.0, 0.0, y), (0.0, 0.0, 1.0, z),
+                                                      (0.0, 0.0, 0.0, 1.0)))
 
 
 def rotate(a: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node],
@@ -307,8 +307,8 @@ def rotate(a: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node],
 def scale(v: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
     factors = _vec(v, 3, "scale") if _is_number(v) else [float(x) for x in v]
     x, y, z = (list(factors) + [1.0, 1.0, 1.0])[:3]
-    return N.MultMatrix(matrix=((x, 0.0, 0.0, 0.0), (0.0, y, 0.0, 0.0), (0.0, 0.0, z, 0.0), (0.0, 0.0, 0.0, 1.0)),
-                        children=_nodes(nodes))
+    return N.MultMatrix.frozen(_nodes(nodes), matrix=((x, 0.0, 0.0, 0.0), (0.0, y, 0.0, 0.0), (0.0, 0.0, z, 0.0),
+                                                      (0.0, 0.0, 0.0, 1.0)))
 
 
 def mirror(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:

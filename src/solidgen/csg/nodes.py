@@ -119,6 +119,22 @@ class Node(NodeAPI):
             fields["children"] = tuple(self.children)
         fields["dim"] = self.fixed_dim if self.fixed_dim is not None else self._children_dim()
 
+    @classmethod
+    def frozen(cls, children: tuple[Node, ...] = (), **arguments: Any) -> Node:
+        """The node of `arguments` already in their frozen form (floats, bools, tuples of floats, a
+        tuple of nodes), as the api's constructors of the commonest nodes build them: the same node
+        as `cls(children=children, **arguments)`, without its checks and conversions (a third of
+        the time of a `.scad` translate()). A class with a `__post_init__` of its own gets that."""
+        if cls.__post_init__ is not Node.__post_init__:
+            return cls(children=children, **arguments)
+        node = object.__new__(cls)
+        fields = node.__dict__
+        fields.update(cls._defaults)
+        fields.update(arguments)
+        fields["children"] = children
+        fields["dim"] = cls.fixed_dim if cls.fixed_dim is not None else node._children_dim()
+        return node
+
     def __repr__(self) -> str:
         shown = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._defaults)
         return f"{type(self).__qualname__}({shown})"
