@@ -76,3 +76,31 @@ def test_bare_offset_is_r_1_as_in_openscad():
 @given(st.lists(st.floats(-100, 100, allow_nan=False), min_size=3, max_size=3))
 def test_keys_are_structural(v):
     assert sg.cube(1).translate(v).key == sg.cube(1).translate(list(v)).key
+
+
+_FLOAT = st.floats(-1e6, 1e6, allow_nan=False)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.tuples(_FLOAT, _FLOAT, _FLOAT), st.booleans(), st.integers(0, 2))
+def test_frozen_construction_is_the_checked_one(v, center, depth):
+    """The api's fast constructors build the node __init__ would: equal fields, key, repr, dimension."""
+    child = sg.cube(list(v), center=center)
+    for _ in range(depth):
+        child = sg.group(sg.translate(v, child))
+    pairs = [
+        (N.MultMatrix.frozen((child,), matrix=sg.translate(v, child).matrix),
+         N.MultMatrix(matrix=sg.translate(v, child).matrix, children=(child,))),
+        (sg.cylinder(abs(v[0]), abs(v[1]), abs(v[2]), center), N.Cylinder(
+            h=abs(v[0]), r1=abs(v[1]), r2=abs(v[2]), center=center)),
+        (sg.square([v[0], v[1]]), N.Square(size=(v[0], v[1]))),
+        (sg.circle(abs(v[2])), N.Circle(r=abs(v[2]))),
+        (sg.group(child, sg.sphere(1)), N.Group(children=(child, sg.sphere(1)))),
+        (N.Group.frozen(), N.Group()),
+    ]
+    for fast, checked in pairs:
+        assert type(fast) is type(checked) and vars(fast) == vars(checked)
+        assert fast == checked and repr(fast) == repr(checked) and fast.dim == checked.dim
+    # a class with its own __post_init__ gets it
+    marked = N.Modifier.frozen((child,), kind="#")
+    assert marked == N.Modifier(kind="#", children=(child,))
