@@ -23,7 +23,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
-__all__ = ["Matching", "match", "string_hash", "iteration_order"]
+__all__ = ["ASSERT_PARAMETERS", "Matching", "match", "string_hash", "iteration_order"]
+
+# assert()'s parameters; OpenSCAD evaluates those given in this order, not the map's
+ASSERT_PARAMETERS = ("condition", "message")
 
 _MASK = (1 << 64) - 1
 _MUL = (0xC6A4A793 << 32) + 0x5BD1E995

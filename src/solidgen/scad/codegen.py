@@ -89,6 +89,31 @@ def silent(e: Any) -> bool:
     return False
 
 
+def quiet_reads(e: Any) -> tuple[str, ...] | None:
+    """The plain variables an expression made of literals, variables, vectors and `str()` calls
+    reads (such an expression warns only of a variable that is not there, or where `str` is not
+    the builtin); None for any other expression."""
+    if silent(e):
+        return ()
+    kind = type(e)
+    if kind is ast.Var:
+        return None if e.name.startswith("$") else (e.name,)
+    if kind is ast.Vector:
+        items = e.items
+    elif kind is ast.Call and type(e.callee) is ast.Var and e.callee.name == "str" and all(
+            a.name is None for a in e.args):
+        items = tuple(a.value for a in e.args)
+    else:
+        return None
+    names: list[str] = []
+    for item in items:
+        found = quiet_reads(item)
+        if found is None:
+            return None
+        names.extend(found)
+    return tuple(dict.fromkeys(names))
+
+
 def loud_defaults(target: Any, scope: Scope) -> bool:
     """Whether generated function `target`, defined in `scope`, has a default that can warn or echo
     there (OpenSCAD evaluates defaults before the arguments; the generated code after them). Once
@@ -313,7 +338,7 @@ class Generator:
             "_member": member_value,
             "_iterate": ev.iterate, "_lazy": lambda thunks: bound(thunks, None), "_calls": ev.calls,
             "_add_frame": add_frame,
-            "_VN": ev.variable_names, "_UNDEF": UNDEF, "_M": MISSING, "_MAXD": MAX_DEPTH,
+            "_VN": ev.variable_names, "_FN": ev.function_names, "_UNDEF": UNDEF, "_M": MISSING, "_MAXD": MAX_DEPTH,
             "_MAXT": MAX_TAIL_CALLS, "_BUILTIN": _BUILTIN, "_FALLBACK": _FALLBACK, "_float": float,
         }
 
@@ -471,7 +496,8 @@ class _Writer:
         self.line(f"_fb({self.const(closure)}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
 
     def check(self, e: ast.Assert, env: dict[str, str], depth: str) -> None:
-        """assert()'s check: its condition as code, its failure (and message) the closures'."""
+        """assert()'s check: its condition as code, its failure (and message) the closures'; a
+        message that could warn is evaluated when it would (see Compiler.assert_parts)."""
         parts = self.compiler.assert_parts(e)
         if parts is None:
             self.run(self.compiler.assert_check(e), env, depth)
@@ -479,6 +505,18 @@ class _Writer:
         cond = self.expr(parts[0], env, depth)
         self.line(f"if not {self.truth(cond)}:")
         self.line(f"    _fb({self.const(parts[1])}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
+        message = parts[2]
+        if message is None:
+            return
+        # the locals are always there; the rest is looked up (with `str` itself) by message_quiet
+        if "str" not in env and all(name in env for name in quiet_reads(message)):
+            self.line("elif 'str' in _FN or ('str' in _VN and _hidden(_parent, 'str')):")
+        else:
+            quiet = self.const(self.compiler.message_quiet(message))
+            self.line(f"elif not _fb({quiet}, _parent, {self.scope_vars(env)}, _dyn, {depth}):")
+        self.level += 1
+        self.expr(message, env, depth)  # evaluated for what it says, as OpenSCAD evaluates it
+        self.level -= 1
 
     def truth(self, atom: str) -> str:
         if atom in self.bools:

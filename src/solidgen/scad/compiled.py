@@ -39,8 +39,8 @@ from typing import TYPE_CHECKING, Any
 from solidgen.scad import ast
 from solidgen.scad import operators as ops
 from solidgen.scad import utf8
-from solidgen.scad.argument_order import match
-from solidgen.scad.codegen import Generator, loud_defaults, silent
+from solidgen.scad.argument_order import ASSERT_PARAMETERS, match
+from solidgen.scad.codegen import Generator, loud_defaults, quiet_reads, silent
 from solidgen.scad.context import MISSING, LocalScope, Scope
 from solidgen.scad.limits import MAX_DEPTH, MAX_LOOP, MAX_TAIL_CALLS
 from solidgen.scad.runtime_errors import add_frame
@@ -697,37 +697,66 @@ class Compiler:
             return body(scope)
         return assert_then
 
-    def assert_parts(self, e: ast.Assert) -> tuple[Any, Callable[[Scope], None]] | None:
-        """(the condition expression, a function raising the failure in a scope) of assert `e`, or
-        None where no argument is its condition (ev.check_assert's case)."""
+    def assert_parts(self, e: ast.Assert) -> tuple[Any, Callable[[Scope], None], Any] | None:
+        """(the condition expression, a function raising the failure in a scope, the message
+        expression where it must be evaluated when it could warn: see quiet_reads) of an assert
+        whose message can wait for a failure, or None (ev.check_assert's case: a message that could
+        echo or call a function, or arguments whose matching warns).
+
+        OpenSCAD evaluates the message whether the condition holds or not. A literal, or `str()`
+        of variables that are all there, can neither warn nor echo: evaluating it only on failure
+        cannot show, and spares building BOSL2's `str("...", list)` on every call."""
         ev, args, pos = self.ev, e.args, e.pos
-        positional = [a for a in args if a.name is None]
-        named = {a.name: a for a in args if a.name is not None}
-        condition = named.get("condition") or (positional[0] if positional else None)
-        message = named.get("message") or (positional[1] if len(positional) > 1 else None)
-        if condition is None:
+        matched = match(tuple(arg.name for arg in args), ASSERT_PARAMETERS)
+        given = dict(matched.evaluate)
+        if matched.warnings or "condition" not in given:
             return None
-        text = condition.value
-        message_of = None if message is None else self(message.value)
+        message = args[given["message"]].value if "message" in given else None
+        if message is not None and quiet_reads(message) is None:
+            return None
+        text = args[given["condition"]].value
+        message_of = None if message is None else self(message)
 
         def fail(scope: Scope) -> None:
             reason = f"Assertion '{ev._fmt.expr_text(text)}' failed"
-            if message_of is not None:  # evaluated only now: a message may be costly, or warn
+            if message_of is not None:
                 reason += f": {ev._fmt.echo_repr(message_of(scope))}"
             raise ev.error(reason, pos)
-        return text, fail
+        return text, fail, None if message is None or silent(message) else message
+
+    def message_quiet(self, message: Any) -> Callable[[Scope], bool]:
+        """scope -> whether assert message `message` (of quiet_reads' form) can neither warn nor
+        echo there: `str` is the builtin, and every variable it reads is there."""
+        ev, names = self.ev, quiet_reads(message)
+
+        def quiet(scope: Scope) -> bool:
+            if "str" in ev.function_names:
+                return False  # a user function may answer to the name
+            found = scope.lookup("str")  # so may a variable holding a function
+            if found is not MISSING and type(found) is FunctionValue:
+                return False
+            return all(scope.lookup(name) is not MISSING for name in names)
+        return quiet
 
     def assert_check(self, e: ast.Assert) -> Callable[[Scope], None]:
         parts = self.assert_parts(e)
         if parts is None:
             ev, args, pos = self.ev, e.args, e.pos
             return lambda scope: ev.check_assert(args, scope, pos)
-        cond, fail = self(parts[0]), parts[1]
+        cond, fail, message = self(parts[0]), parts[1], parts[2]
+        if message is None:
+            def check(scope: Scope) -> None:
+                if not is_true(cond(scope)):
+                    fail(scope)
+            return check
+        quiet, message_of = self.message_quiet(message), self(message)
 
-        def check(scope: Scope) -> None:
+        def check_loud(scope: Scope) -> None:
             if not is_true(cond(scope)):
                 fail(scope)
-        return check
+            elif not quiet(scope):
+                message_of(scope)  # evaluated for what it says, as OpenSCAD evaluates it
+        return check_loud
 
     def _echo(self, e: ast.Echo) -> Closure:
         ev, args = self.ev, e.args

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from solidgen.scad import ast, utf8
-from solidgen.scad.argument_order import match
+from solidgen.scad.argument_order import ASSERT_PARAMETERS, match
 from solidgen.scad.compiled import Compiler
 from solidgen.scad.context import MISSING, Scope
 from solidgen.scad.limits import MAX_MODULE_DEPTH, MAX_RANGE
@@ -290,20 +290,27 @@ class Expressions:
         self.result.log.append(self._fmt.echo_line(items))
 
     def check_assert(self, args: tuple[ast.Argument, ...], scope: Scope, pos: ast.Pos) -> None:
-        positional = [a for a in args if a.name is None]
-        named = {a.name: a for a in args if a.name is not None}
-        condition = named.get("condition") or (positional[0] if positional else None)
-        message = named.get("message") or (positional[1] if len(positional) > 1 else None)
-        if condition is None:
+        """assert() as OpenSCAD 2021.01 runs it: the arguments matched to (condition, message), with
+        the matching's warnings; then both evaluated, in that order, the message whether or not the
+        condition holds (another argument never); then the condition tested."""
+        matched = match(tuple(arg.name for arg in args), ASSERT_PARAMETERS)
+        for message in matched.warnings:
+            if message.startswith("argument "):
+                self.warn(message, pos)
+            else:
+                self.warn(message, pos, self.library_dir(scope))
+        given = dict(matched.evaluate)  # parameter -> the index of the argument giving it
+        values = {key: self.expr(args[given[key]].value, scope) for key in ASSERT_PARAMETERS if key in given}
+        if "condition" not in values:
             # OpenSCAD looks up the missing parameter as a variable
             self.warn("Ignoring unknown variable 'condition'", pos)
             reason = "Assertion failed"
-        elif self._ops.is_true(self.expr(condition.value, scope)):
+        elif self._ops.is_true(values["condition"]):
             return
         else:
-            reason = f"Assertion '{self._fmt.expr_text(condition.value)}' failed"
-        if message is not None:
-            reason += f": {self._fmt.echo_repr(self.expr(message.value, scope))}"
+            reason = f"Assertion '{self._fmt.expr_text(args[given['condition']].value)}' failed"
+        if "message" in values:
+            reason += f": {self._fmt.echo_repr(values['message'])}"
         raise self.error(reason, pos)
 
     # ------------------------------------------------------------------ expressions
