@@ -2,7 +2,8 @@
 binding: every default first (given or not), then the binding warnings, then the arguments in
 the iteration order of the hash map they were matched into (see solidgen.scad.argument_order);
 a superseded or surplus argument never; a tail call's left-out defaults once per call site,
-where the call is. Every expected text below is what the binary printed for the same file."""
+where the call is. A builtin function reads its arguments by index, in the order written, names
+or not. Every expected text below is what the binary printed for the same file."""
 
 from __future__ import annotations
 
@@ -160,6 +161,54 @@ CASES = {
         'ECHO: "pp"\n'
         'WARNING: Too many unnamed arguments supplied in file builtins.scad, line 16\n'
         'ECHO: "rc"\n'),
+    'builtin_functions': (
+        'echo(rands(0, 10, value_count = 2, 5));\n'
+        'echo(lookup(table = [[0, 0], [2, 2]], 1));\n'
+        'echo(search("a", string = "abc"));\n'
+        'echo(cross(b = [0, 1, 0], [1, 0, 0]));\n'
+        'echo(chr(a = 65, 66));\n'
+        'echo(pow(exponent = 2, 3));\n'
+        'echo(atan2(x = 1, 0));\n'
+        'echo(min(a = 3, 1, 2));\n'
+        'echo(concat(x = [1], y = [2], [3]));\n'
+        'echo(str(p = "a", "b", q = "c"));\n'
+        'echo(len(x = "abc"), len("ab", v = 3));\n'
+        'echo(sign(v = -2), floor(q = 1.5), sqrt(a = 4), exp(w = 0), ln(e = 1));\n'
+        'echo(norm(a = [1, 0], [3, 4]));\n'
+        'echo(ord(a = "A"), is_num(x = 1), is_list(x = [1]));\n'
+        'echo(max(a = echo("ma") 1, echo("mb") 2));\n'
+        'echo(str(a = echo("sa") "x", echo("sb") "y"));\n'
+        'function bf(i) = [str(p = "a", "b", q = i), concat(x = [i], [3]),\n'
+        '                  max(a = echo("fa") i, echo("fb") 2), chr(a = 65 + i, 66)];\n'
+        'echo([for (i = [0:1]) bf(i)]);\n',
+        'ECHO: [0.551801, 8.31328]\n'
+        'WARNING: lookup([[0, 0], [2, 2]], ...) first argument is not a number in file builtin_functions.scad, line 2\n'
+        'ECHO: undef\n'
+        'ECHO: [0]\n'
+        'ECHO: [0, 0, -1]\n'
+        'ECHO: "AB"\n'
+        'ECHO: 8\n'
+        'ECHO: 90\n'
+        'ECHO: 1\n'
+        'ECHO: [1, 2, 3]\n'
+        'ECHO: "abc"\n'
+        'WARNING: len() number of parameters does not match in file builtin_functions.scad, line 11\n'
+        'ECHO: 3, undef\n'
+        'ECHO: -1, 1, 2, 1, 0\n'
+        'WARNING: norm() number of parameters does not match in file builtin_functions.scad, line 13\n'
+        'ECHO: undef\n'
+        'ECHO: 65, true, true\n'
+        'ECHO: "ma"\n'
+        'ECHO: "mb"\n'
+        'ECHO: 2\n'
+        'ECHO: "sa"\n'
+        'ECHO: "sb"\n'
+        'ECHO: "xy"\n'
+        'ECHO: "fa"\n'
+        'ECHO: "fb"\n'
+        'ECHO: "fa"\n'
+        'ECHO: "fb"\n'
+        'ECHO: [["ab0", [0, 3], 2, "AB"], ["ab1", [1, 3], 2, "BB"]]\n'),
     'binding': (
         'function f(x, y) = [x, y];\n'
         'echo(f(echo("p") 1, x = echo("n") 2));\n'

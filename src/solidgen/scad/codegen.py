@@ -927,12 +927,12 @@ class _Writer:
 
     def builtin(self, e: ast.Call, env: dict[str, str], depth: str) -> str:
         """Code calling the builtin of `e`'s name, as compiled.Compiler._builtin's closure does."""
-        from solidgen.scad.compiled import _builtin_order, _builtin_tables
+        from solidgen.scad.compiled import _builtin_tables
         name, compiler = e.callee.name, self.compiler
         if name == "is_undef" and len(e.args) == 1 and isinstance(e.args[0].value, ast.Var):
             return self.assign(f"{env[e.args[0].value.name]} is _UNDEF")  # a local: never unknown
         builtin = compiler.ev.builtin_function(name)
-        ordered = _builtin_order(e.args)
+        ordered = e.args  # read by index in the order written, names or not (see Compiler._builtin)
         type_tests, _, _, unary, eager = _builtin_tables()
         if builtin in eager:  # every argument read, in order: evaluated here
             atoms = [self.expr(a.value, env, depth) for a in ordered]

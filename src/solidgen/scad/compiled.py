@@ -76,11 +76,6 @@ def _builtin_tables() -> tuple:
     return _TABLES
 
 
-def _builtin_order(args: tuple[ast.Argument, ...]) -> list[ast.Argument]:
-    """Positional then named: the order builtins read their arguments in (Call.all_args)."""
-    return [a for a in args if a.name is None] + [a for a in args if a.name is not None]
-
-
 def _literal(e: object) -> bool:
     return isinstance(e, ast.Number) or (isinstance(e, ast.UnaryOp) and _literal(e.operand))
 
@@ -857,7 +852,8 @@ class Compiler:
         # each closure below is a TRACE frame of OpenSCAD's: what stops inside it (an argument's
         # failed assertion, a hard warning of its own) names it on the way out (add_frame)
         TYPE_TESTS, _, LazyArgs, _UNARY, EAGER = _builtin_tables()
-        closures = [self(a.value) for a in _builtin_order(e.args)]
+        # OpenSCAD 2021.01's builtins read their arguments by index, in the order written, names or not
+        closures = [self(a.value) for a in e.args]
         calls, frame = ev.calls, (name, pos)
 
         def framed(answer: Callable[[Any], Value], arguments: Callable[[Scope], Any]) -> Closure:
@@ -907,10 +903,10 @@ class Compiler:
 
     def builtin_invoker(self, e: ast.Call, builtin: Callable[..., Value]) -> Callable[[Any], Value]:
         """Builtin `builtin` called at `e` with the argument values given (a list or LazyArgs),
-        in `_builtin_order`, its warnings placed at the call."""
+        in the order written, its warnings placed at the call."""
         ev, pos = self.ev, e.pos
         Call = _builtin_tables()[1]
-        names = [a.name for a in _builtin_order(e.args)]
+        names = [a.name for a in e.args]
         directory, warn, log = ev.call_directory(pos), ev.warner(pos), ev.unplaced_warning
         prepared, root = Call.prepared, ev.main_dir
         return lambda args: builtin(prepared(args, warn, pos, log, names, directory, root))

@@ -115,7 +115,8 @@ class Call:
             self.warn(message)
 
     def all_args(self) -> Sequence[Value]:
-        """Positional then named values: OpenSCAD's builtins read named arguments by position."""
+        """The values as written (a Call made with `kwargs` lists those after the positional ones):
+        OpenSCAD 2021.01's builtins read their arguments by index, names or not."""
         if not self.kwargs:
             return self.args
         return [*self.args, *self.kwargs.values()]
