@@ -248,8 +248,29 @@ def _index_lists(value: Value) -> tuple[tuple[int, ...], ...] | None:
     return tuple(out)
 
 
+_INT_MIN = -(1 << 31)
+
+
+def _c_int(value: float) -> int:
+    """`(int)value` as OpenSCAD's C++ converts a double on x86-64: toward zero, and INT_MIN for
+    NaN, the infinities and whatever is out of int's range."""
+    return int(value) if -2147483649.0 < value < 2147483648.0 else _INT_MIN
+
+
 def _convexity(value: Value, default: int = 1) -> int:
-    return int(value) if isinstance(value, float) and math.isfinite(value) and value >= 1 else default
+    """A primitive's or an extrusion's convexity: the number as an int, where that is 1 or more."""
+    c = _c_int(value) if isinstance(value, float) else default
+    return c if c >= 1 else default
+
+
+def _signed_convexity(value: Value, default: int) -> int:
+    """render()'s and projection()'s: any int (a negative one too), `default` for a non-number."""
+    return _c_int(value) if isinstance(value, float) else default
+
+
+def _unsigned_convexity(value: Value) -> int:
+    """minkowski()'s and resize()'s: the int kept as an unsigned one (-1 is 4294967295), 0 for a non-number."""
+    return _c_int(value) % (1 << 32) if isinstance(value, float) else 0
 
 
 def polyhedron(call: BuiltinCall) -> N.Node | None:
@@ -445,7 +466,7 @@ def resize(call: BuiltinCall) -> N.Node:
     auto = p.get("auto", UNDEF)
     flags = (tuple(_flag(x) for x in auto[:3]) + (False,) * 3)[:3] if isinstance(auto, tuple) else (_flag(auto),) * 3
     node = api.resize(newsize, call.children, auto=flags)
-    return N.Resize(newsize=node.newsize, auto=node.auto, convexity=_convexity(p.get("convexity", UNDEF), 0),
+    return N.Resize(newsize=node.newsize, auto=node.auto, convexity=_unsigned_convexity(p.get("convexity", UNDEF)),
                     children=node.children)
 
 
@@ -514,16 +535,16 @@ def offset(call: BuiltinCall) -> N.Node:
 
 def projection(call: BuiltinCall) -> N.Node:
     p = call.bind()
-    return N.Projection(cut=_flag(p.get("cut")), convexity=_convexity(p.get("convexity", UNDEF), 0),
+    return N.Projection(cut=_flag(p.get("cut")), convexity=_signed_convexity(p.get("convexity", UNDEF), 0),
                         children=call.children)
 
 
 def render(call: BuiltinCall) -> N.Node:
-    return api.render(call.children, convexity=_convexity(call.bind().get("convexity", UNDEF)))
+    return api.render(call.children, convexity=_signed_convexity(call.bind().get("convexity", UNDEF), 1))
 
 
 def minkowski(call: BuiltinCall) -> N.Node:
-    return api.minkowski(call.children, convexity=_convexity(call.bind().get("convexity", UNDEF), 0))
+    return api.minkowski(call.children, convexity=_unsigned_convexity(call.bind().get("convexity", UNDEF)))
 
 
 def text(call: BuiltinCall) -> N.Node:
@@ -536,7 +557,7 @@ def text(call: BuiltinCall) -> N.Node:
         return value if isinstance(value, str) else default
 
     value = p.get("text", UNDEF)
-    shown = value if isinstance(value, str) else ("" if value is UNDEF else call.show(value))
+    shown = value if isinstance(value, str) else ""  # OpenSCAD 2021.01 writes nothing for a number or a list
     size, spacing = num(p.get("size", UNDEF)), num(p.get("spacing", UNDEF))
     # HarfBuzz reads a direction by its first letter ("ltl" is ltr); anything else is ltr
     given = (word("direction", "") or "")[:1].lower()
