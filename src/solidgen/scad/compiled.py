@@ -341,8 +341,8 @@ class Compiler:
                 if value is not MISSING:
                     return value
                 s = s.caller if s.caller is not None else s.parent
-            if name == "$parent_modules":
-                return float(len(ev.stack))
+            if name == "$parent_modules" and ev.stack:
+                return float(len(ev.stack))  # see Expressions._var
             ev.warn(f"Ignoring unknown variable '{name}'", e.pos)
             return UNDEF
         return special

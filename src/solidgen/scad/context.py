@@ -11,10 +11,11 @@ from solidgen.scad.values import UNDEF, Value
 
 MISSING: Any = object()
 
-# the $ variables OpenSCAD 2021.01 defines before a file runs (render mode: $preview false)
+# the $ variables OpenSCAD 2021.01 defines before a file runs (render mode: $preview false; from the
+# command line no view is set yet: $vpr [0, 0, 0], $vpd 500)
 SPECIAL_DEFAULTS: dict[str, Value] = {
     "$fn": 0.0, "$fa": 12.0, "$fs": 2.0, "$t": 0.0, "$preview": False,
-    "$vpr": (55.0, 0.0, 25.0), "$vpt": (0.0, 0.0, 0.0), "$vpd": 140.0, "$vpf": 22.5,
+    "$vpr": (0.0, 0.0, 0.0), "$vpt": (0.0, 0.0, 0.0), "$vpd": 500.0, "$vpf": 22.5,
 }
 
 

@@ -341,30 +341,26 @@ class Evaluator(Expressions):
             kwargs = {key: closure(scope) for key, closure in steps}
             args = [kwargs[key] for key in positional]
             bound = {key: value for key, value in kwargs.items() if key[0] != "$"} if specials else kwargs
-        self.stack.append(call.name)
-        try:
-            inner = Scope(parent=scope, vars={key: kwargs[key] for key in specials} if specials else None)
-            log, later = self.result.log, None
-            if call.name in PRIMITIVES:
-                children = ()
-                if call.children:  # OpenSCAD warns and never instantiates a primitive's children
-                    self.warn(f"module {call.name}() does not support child modules", call.pos)
-            else:
-                mark = len(log)
-                children = tuple(self.run_body(call.children, inner, directory))
-                later = log[mark:]  # the children's messages come after the builtin's own
-                del log[mark:]
-            node = instantiate(self._caught, BuiltinCall(call.name, args, kwargs, children, inner.special, warn,
-                                           self._fmt.echo_repr,
-                                           warn_args=warn_args, bound=bound,
-                                           deprecate=self.deprecate, directory=directory,
-                                           document_root=self.main_dir, check_ranges=self.check_parameter_ranges,
-                                           line=call.pos[1], note=self.result.log.append,
-                                           deprecate_here=deprecate_here, written=written))
-            if later:
-                log.extend(later)
-        finally:
-            self.stack.pop()
+        inner = Scope(parent=scope, vars={key: kwargs[key] for key in specials} if specials else None)
+        log, later = self.result.log, None
+        if call.name in PRIMITIVES:
+            children = ()
+            if call.children:  # OpenSCAD warns and never instantiates a primitive's children
+                self.warn(f"module {call.name}() does not support child modules", call.pos)
+        else:
+            mark = len(log)
+            children = tuple(self.run_body(call.children, inner, directory))
+            later = log[mark:]  # the children's messages come after the builtin's own
+            del log[mark:]
+        node = instantiate(self._caught, BuiltinCall(call.name, args, kwargs, children, inner.special, warn,
+                                                     self._fmt.echo_repr, warn_args=warn_args, bound=bound,
+                                                     deprecate=self.deprecate, directory=directory,
+                                                     document_root=self.main_dir,
+                                                     check_ranges=self.check_parameter_ranges,
+                                                     line=call.pos[1], note=self.result.log.append,
+                                                     deprecate_here=deprecate_here, written=written))
+        if later:
+            log.extend(later)
         return [] if node is None else [node]
 
     def _builtin_site(self, call: ast.ModuleCall) -> tuple:
@@ -390,18 +386,22 @@ class Evaluator(Expressions):
     def user_module(self, user: UserModule, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         definition = user.definition
         frame = Scope(parent=user.scope, caller=scope, children=(call.children, scope, call.pos))
-        self.bind(definition.params, call.args, scope, frame, call.pos)
-        child_body = self.body(call.children, self.call_directory(call.pos))
-        frame.vars["$children"] = float(len(child_body.instances))
-        for stmt in self._overwritten_parameters(definition):
-            self.warn(f"Module {definition.name}: Parameter {stmt.name} is overwritten with a literal", stmt.pos)
-        self.enter("module", definition.name, definition.pos)
+        # OpenSCAD's module name stack (parent_module, $parent_modules) holds the user modules
+        # being instantiated, this one from before its arguments are evaluated
         self.stack.append(call.name)
         try:
-            nodes = self.run_body(definition.body, frame, self.call_directory(definition.pos))
+            self.bind(definition.params, call.args, scope, frame, call.pos)
+            child_body = self.body(call.children, self.call_directory(call.pos))
+            frame.vars["$children"] = float(len(child_body.instances))
+            for stmt in self._overwritten_parameters(definition):
+                self.warn(f"Module {definition.name}: Parameter {stmt.name} is overwritten with a literal", stmt.pos)
+            self.enter("module", definition.name, definition.pos)
+            try:
+                nodes = self.run_body(definition.body, frame, self.call_directory(definition.pos))
+            finally:
+                self.depth -= 1
         finally:
             self.stack.pop()
-            self.depth -= 1
         return [api.group(nodes)]
 
     def _overwritten_parameters(self, definition: ast.ModuleDef) -> tuple[ast.Assignment, ...]:
@@ -494,22 +494,18 @@ class Evaluator(Expressions):
                       "empty, number, vector, range", call.pos)
             return []
         nodes: list[N.Node] = []
-        self.stack.append("children")
-        try:
-            for index in picked:
-                i = int(index)
-                if deprecated_child and i >= count:
-                    self.warn(f"Child index ({i}) out of bounds ({count} children)", call.pos)
-                    continue
-                if i < 0:
-                    self.warn(f"Negative children index ({i}) not allowed", None)
-                    continue
-                if i >= count:
-                    self.warn(f"Children index ({i}) out of bounds ({count} children)", None)
-                    continue
-                nodes.extend(self.statement(body.instances[i], inner))
-        finally:
-            self.stack.pop()
+        for index in picked:
+            i = int(index)
+            if deprecated_child and i >= count:
+                self.warn(f"Child index ({i}) out of bounds ({count} children)", call.pos)
+                continue
+            if i < 0:
+                self.warn(f"Negative children index ({i}) not allowed", None)
+                continue
+            if i >= count:
+                self.warn(f"Children index ({i}) out of bounds ({count} children)", None)
+                continue
+            nodes.extend(self.statement(body.instances[i], inner))
         if single:
             self._one_child = nodes
             return nodes

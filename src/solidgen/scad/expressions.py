@@ -9,7 +9,6 @@ looping the module half (evaluator.py) uses too.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -22,7 +21,7 @@ from solidgen.scad.context import MISSING, Scope
 from solidgen.scad.limits import MAX_MODULE_DEPTH, MAX_RANGE
 from solidgen.scad.loader import read_source
 from solidgen.scad.runtime_errors import CallTrace, ScadRuntimeError
-from solidgen.scad.values import UNDEF, Range, Value, range_count
+from solidgen.scad.values import UNDEF, Range, Value, c_int, range_count
 
 
 def _ops() -> Any:
@@ -331,7 +330,9 @@ class Expressions:
                 return frame.vars["$children"]
         value = scope.lookup(e.name)
         if value is MISSING:
-            if e.name == "$parent_modules":
+            if e.name == "$parent_modules" and self.stack:
+                # openscad sets it in each module's frame to the stack's size, also seen by the
+                # arguments of the module being instantiated: the size now is that
                 return float(len(self.stack))
             self.warn(f"Ignoring unknown variable '{e.name}'", e.pos)
             return UNDEF
@@ -360,8 +361,11 @@ class Expressions:
         return self._builtins.get(name)
 
     def parent_module(self, e: ast.Call, scope: Scope) -> Value:
-        args, _ = self.arguments(e.args, scope)
-        n = _c_int(args[0]) if args and isinstance(args[0], float) else 1  # parent_module() is the parent
+        args, named = self.arguments(e.args, scope)
+        values = [*args, *named.values()]
+        if len(values) > 1 or (values and not isinstance(values[0], float)):
+            return UNDEF  # openscad answers these without a word
+        n = c_int(values[0]) if values else 1  # parent_module() is the parent
         if n < 0:
             self.warn(f"Negative parent module index ({n}) not allowed", e.pos)
             return UNDEF
@@ -379,15 +383,6 @@ class Expressions:
             return True
         self._tail_calls[id(args)] = args  # the value keeps the id from being reused
         return False
-
-def _c_int(x: float) -> int:
-    """C's (int)x as OpenSCAD 2021.01 runs it on x86: truncated, INT_MIN for nan, inf and out of range."""
-    if math.isfinite(x):
-        n = math.trunc(x)
-        if -2**31 <= n < 2**31:
-            return n
-    return -2**31
-
 
 def _number(e: Any) -> float | None:
     """The value of a number literal, or of a negated one (as the compiled closures compute it)."""

@@ -18,7 +18,7 @@ from solidgen.csg import nodes as N
 from solidgen.errors import InvalidArgument, SolidgenError
 from solidgen.scad.extensions import EXTENSION_MODULES, lazy_module
 from solidgen.scad.format import str_text
-from solidgen.scad.values import UNDEF, Value
+from solidgen.scad.values import UNDEF, Value, c_int
 
 
 @dataclass
@@ -248,29 +248,20 @@ def _index_lists(value: Value) -> tuple[tuple[int, ...], ...] | None:
     return tuple(out)
 
 
-_INT_MIN = -(1 << 31)
-
-
-def _c_int(value: float) -> int:
-    """`(int)value` as OpenSCAD's C++ converts a double on x86-64: toward zero, and INT_MIN for
-    NaN, the infinities and whatever is out of int's range."""
-    return int(value) if -2147483649.0 < value < 2147483648.0 else _INT_MIN
-
-
 def _convexity(value: Value, default: int = 1) -> int:
     """A primitive's or an extrusion's convexity: the number as an int, where that is 1 or more."""
-    c = _c_int(value) if isinstance(value, float) else default
+    c = c_int(value) if isinstance(value, float) else default
     return c if c >= 1 else default
 
 
 def _signed_convexity(value: Value, default: int) -> int:
     """render()'s and projection()'s: any int (a negative one too), `default` for a non-number."""
-    return _c_int(value) if isinstance(value, float) else default
+    return c_int(value) if isinstance(value, float) else default
 
 
 def _unsigned_convexity(value: Value) -> int:
     """minkowski()'s and resize()'s: the int kept as an unsigned one (-1 is 4294967295), 0 for a non-number."""
-    return _c_int(value) % (1 << 32) if isinstance(value, float) else 0
+    return c_int(value) % (1 << 32) if isinstance(value, float) else 0
 
 
 def polyhedron(call: BuiltinCall) -> N.Node | None:

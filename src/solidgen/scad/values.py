@@ -87,3 +87,9 @@ def type_name(value: Value) -> str:
     if isinstance(value, Range):
         return "range"
     return "function"
+
+
+def c_int(x: float) -> int:
+    """`(int)x` as OpenSCAD 2021.01's C++ converts a double on x86-64: toward zero, and INT_MIN for
+    NaN, the infinities and whatever is out of int's range."""
+    return int(x) if -2147483649.0 < x < 2147483648.0 else -(1 << 31)
