@@ -960,15 +960,6 @@ class Compiler:
             return lambda scope: _TailCall(site, scope)
         return self(e)
 
-    def warn_matching(self, warnings: tuple[str, ...], site: Site, caller: Scope) -> None:
-        """A call's argument-matching warnings, where OpenSCAD gives each."""
-        ev = self.ev
-        for message in warnings:
-            if message.startswith("argument "):
-                ev.warn(message, site.pos)
-            else:
-                ev.warn(message, site.pos, ev.library_dir(caller))
-
     def bind(self, params: Params, site: Site, caller: Scope, parent: Scope, quiet: bool) -> Scope:
         """A call's frame as OpenSCAD 2021.01 makes it: every parameter's default first (evaluated
         in the definition's scope; a literal one only where the call leaves it out), then the
@@ -985,7 +976,7 @@ class Compiler:
         _, matched, steps, _, defaults, _ = site.matching(params, quiet)
         variables = {name: UNDEF if default is None else default(parent) for name, default in defaults}
         if matched.warnings:
-            self.warn_matching(matched.warnings, site, caller)
+            self.ev.warn_matching(matched.warnings, site.pos, caller)
         for name, closure in steps:
             variables[name] = closure(caller)
         return LocalScope(parent, variables, caller)
@@ -997,7 +988,7 @@ class Compiler:
         ev = self.ev
         _, matched, steps, _, _, left_out = site.matching(params, quiet)
         if matched.warnings:
-            self.warn_matching(matched.warnings, site, caller)
+            self.ev.warn_matching(matched.warnings, site.pos, caller)
         variables = ev.tail_defaults(site.args, left_out, caller)
         for name, closure in steps:
             variables[name] = closure(caller)

@@ -186,16 +186,21 @@ class Expressions:
         _, _, pairs, warnings, steps = ready
         home = frame.parent if frame.parent is not None else frame  # defaults see the definition's scope
         defaults = [(name, UNDEF if default is None else default(home)) for name, default in pairs]
-        for message in warnings:
-            if message.startswith("argument "):
-                self.warn(message, pos)
-            else:
-                self.warn(message, pos, self.library_dir(caller))
+        self.warn_matching(warnings, pos, caller)
         values = [(name, closure(caller)) for name, closure in steps]
         if self.libraries and frame.parent is not None:
             self.enter_library(frame, frame.parent, caller)
         frame.vars.update(defaults)
         frame.vars.update(values)
+
+    def warn_matching(self, warnings: tuple[str, ...], pos: ast.Pos, caller: Scope) -> None:
+        """A call's argument-matching warnings (argument_order.match) where OpenSCAD gives each:
+        "supplied more than once" at the call, the others named after the caller's library too."""
+        for message in warnings:
+            if message.startswith("argument "):
+                self.warn(message, pos)
+            else:
+                self.warn(message, pos, self.library_dir(caller))
 
     def tail_defaults(self, args: tuple[ast.Argument, ...], left_out: tuple, scope: Scope) -> dict[str, Value]:
         """The values of the parameters tail call `args` leaves out ((name, default closure or None)
@@ -293,11 +298,7 @@ class Expressions:
         the matching's warnings; then both evaluated, in that order, the message whether or not the
         condition holds (another argument never); then the condition tested."""
         matched = match(tuple(arg.name for arg in args), ASSERT_PARAMETERS)
-        for message in matched.warnings:
-            if message.startswith("argument "):
-                self.warn(message, pos)
-            else:
-                self.warn(message, pos, self.library_dir(scope))
+        self.warn_matching(matched.warnings, pos, scope)
         given = dict(matched.evaluate)  # parameter -> the index of the argument giving it
         values = {key: self.expr(args[given[key]].value, scope) for key in ASSERT_PARAMETERS if key in given}
         if "condition" not in values:
