@@ -284,7 +284,7 @@ class Generator:
             no user function has the name, else the generated function (or _FALLBACK: the closures);
             kept in `targets` unless the user function found may be generated later."""
             name, count, builtin, named, expected, quiet = site
-            s: Scope | None = parent.home
+            s: Scope | None = parent.home or parent
             fn = None
             while s is not None and fn is None:
                 fn = s.functions.get(name)

@@ -821,7 +821,7 @@ class Compiler:
                     break
                 s = s.parent
             if name in function_names:  # some scope defines a function of this name
-                s = scope.home
+                s = scope.home or scope
                 while s is not None:
                     functions = s.functions
                     if name in functions:

@@ -58,7 +58,9 @@ class Scope:
         self.functions: dict[str, UserFunction] = {} if functions is None else functions
         self.modules: dict[str, UserModule] = {} if modules is None else modules
         self.children = children  # for a module's frame: (statements, call-site scope)
-        self.home: Scope | None = self  # where a search for a function or module starts (see LocalScope)
+        # where a search for a function starts (see LocalScope); None: this scope itself, not a
+        # reference to self, which would make every scope a cycle only the garbage collector frees
+        self.home: Scope | None = None
 
     def lookup(self, name: str) -> Value:
         """The variable's value, or MISSING when no scope defines it."""
@@ -83,7 +85,7 @@ class Scope:
         return UNDEF if value is MISSING else value
 
     def function(self, name: str) -> UserFunction | None:
-        scope: Scope | None = self.home
+        scope: Scope | None = self.home or self
         while scope is not None:
             found = scope.functions.get(name)
             if found is not None:
@@ -130,4 +132,4 @@ class LocalScope(Scope):
         self.parent = parent
         self.caller = caller
         self.vars = vars
-        self.home = None if parent is None else parent.home
+        self.home = None if parent is None else parent.home or parent
