@@ -85,3 +85,23 @@ def test_full_collections_are_rarer_during_the_run_only(library_model: Path, mon
     scad_options.run(library_model, flags_from_options(), preview=False)
     assert seen == [(before[0], before[1], max(before[2], scad_options.FULL_COLLECTION_SPACING))]
     assert gc.get_threshold() == before
+
+
+def test_the_tree_stays_frozen_while_the_output_is_written(library_model: Path, render_status,
+                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    from solidgen.cli import commands
+
+    seen = []
+    write = commands._write_scad_output
+
+    def writing(run, *args, **kwargs):
+        frozen_nodes = all(o is not run.result.nodes for o in gc.get_objects())
+        seen.append((gc.get_freeze_count() > 0, frozen_nodes, gc.get_threshold()[2]))
+        return write(run, *args, **kwargs)
+
+    monkeypatch.setattr(commands, "_write_scad_output", writing)
+    before = gc.get_threshold()
+    assert render_status(["model.scad", "-o", "model.csg"], library_model.parent) == 0
+    assert seen == [(True, True, max(before[2], scad_options.FULL_COLLECTION_SPACING))]
+    assert "cube(size = [4, 3, 1]" in (library_model.parent / "model.csg").read_text()
+    assert gc.get_freeze_count() == 0 and gc.get_threshold() == before

@@ -214,7 +214,9 @@ def _render_scad(model: Path, output: Path, suffix: str, flags: OpenScadFlags, *
     evaluate = sys.modules.get("solidgen.csg.evaluate")
     if evaluate is not None:
         evaluate.CACHE.clear()
-    with _render_warnings_stop(flags):
+    # the tree lives until the output is written: a full collection meanwhile would walk it all
+    # again (the .csg dump of 10^4 module instances set one off: 0.1 s)
+    with _render_warnings_stop(flags), scad_options.long_lived_frozen():
         _write_scad_output(run, model, output, suffix, flags, camera=camera, width=width, height=height,
                            edges=edges, axes=axes, ray_cast=ray_cast, ascii_stl=ascii_stl)
     scad_options.write_deps(run, model, output, flags)

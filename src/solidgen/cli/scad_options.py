@@ -445,7 +445,7 @@ def run(path: Path, flags: OpenScadFlags, *, preview: bool, values: dict[str, ob
         evaluator.result.log = _openscad_log(evaluator, loader, tree, flags)
     evaluator.result.log.extend(first)
     try:
-        with _long_lived_frozen(loader):
+        with long_lived_frozen(loader):
             result = _in_big_stack(lambda: evaluator.run_file(tree))
     except ScadRuntimeError as err:
         return ScadRun(None, [*evaluator.result.log, err.openscad_text, *err.trace], loader, "error", tree=tree)
@@ -483,8 +483,9 @@ def quiet_lines(lines: list[str]) -> list[str]:
 
 
 @contextlib.contextmanager
-def _long_lived_frozen(loader) -> Iterator[None]:
-    """Keep the cyclic garbage collector off what lives through the whole run.
+def long_lived_frozen(loader=None) -> Iterator[None]:
+    """Keep the cyclic garbage collector off what lives through the whole run (or, with no
+    loader, through writing its output: the tree the output is made of).
 
     The modules, and each library tree the run includes (BOSL2's std.scad: ~170k nodes), live
     until the run ends; every full collection would walk them again (measured on BOSL2's
@@ -493,10 +494,11 @@ def _long_lived_frozen(loader) -> Iterator[None]:
     are handed back when the run ends, so what dies afterwards is collected as usual. A host that
     froze objects itself is left alone.
 
-    The tree the run builds lives to its end too: full collections come 10x rarer meanwhile
-    (`FULL_COLLECTION_SPACING`). Young cycles are still collected as usual, by the younger
-    generations (measured: 10^4 module instances, 1.25 s to 0.96 s in process; BOSL2's test_geometry,
-    about 8%).
+    The tree the run builds lives to its end too: full collections come 100x rarer meanwhile
+    (`FULL_COLLECTION_SPACING`); each walks that whole tree (0.5 s at 9x10^4 module instances,
+    three of them at 10x rarer). Young cycles are still collected as usual, by the younger
+    generations (measured: 10^4 module instances, 1.25 s to 0.96 s in process at 10x rarer; BOSL2's
+    test_geometry, about 8%).
     """
     import gc
 
@@ -506,21 +508,23 @@ def _long_lived_frozen(loader) -> Iterator[None]:
     thresholds = gc.get_threshold()
     gc.freeze()
     gc.set_threshold(thresholds[0], thresholds[1], max(thresholds[2], FULL_COLLECTION_SPACING))
-    loader.freeze_loaded = True
+    if loader is not None:
+        loader.freeze_loaded = True
     try:
         yield
     finally:
-        loader.freeze_loaded = False
+        if loader is not None:
+            loader.freeze_loaded = False
         gc.set_threshold(*thresholds)
         gc.unfreeze()
 
 
-FULL_COLLECTION_SPACING = 100  # younger collections between two full ones during a run (Python's default: 10)
+FULL_COLLECTION_SPACING = 1000  # younger collections between two full ones during a run (Python's default: 10)
 
 
 def _recording_loader():
     """A Loader that remembers the files include and use read, in order (for `-d`), and freezes
-    each newly read tree during a run (see `_long_lived_frozen`)."""
+    each newly read tree during a run (see `long_lived_frozen`)."""
     from solidgen.scad.loader import Loader
 
     class RecordingLoader(Loader):
