@@ -90,7 +90,7 @@ def test_number_shortcuts_agree_with_the_decimal_rule(x: float) -> None:
 _ELEMENTS = st.one_of(st.floats(), st.sampled_from((0.0, 1.0, math.nan)), st.booleans())
 
 
-@given(st.lists(_ELEMENTS, max_size=4), st.lists(_ELEMENTS, max_size=4))
+@given(st.lists(_ELEMENTS, max_size=8), st.lists(_ELEMENTS, max_size=8))  # both sides of the loop's length
 def test_vector_equality_shortcut_is_elementwise_equality(a: list, b: list) -> None:
     elementwise = len(a) == len(b) and all(ops.equals(x, y) for x, y in zip(a, b))
     assert ops.equals(tuple(a), tuple(b)) is elementwise

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import functools
 import math
+import operator
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -53,9 +54,10 @@ Closure = Callable[[Scope], Value]
 Emitter = Callable[[Scope, list], None]  # appends what one list element makes
 
 # number-number operators that cannot fail or warn (/ and ^ have OpenSCAD's own rules; % is C's fmod)
+# (the operator module's functions: a third of the time of float.__add__ and the other slot wrappers)
 FLOAT_OPS: dict[str, Callable[[float, float], Value]] = {
-    "+": float.__add__, "-": float.__sub__, "*": float.__mul__, "<": float.__lt__, "<=": float.__le__,
-    ">": float.__gt__, ">=": float.__ge__, "==": float.__eq__, "!=": float.__ne__, "%": ops.fmod,
+    "+": operator.add, "-": operator.sub, "*": operator.mul, "<": operator.lt, "<=": operator.le,
+    ">": operator.gt, ">=": operator.ge, "==": operator.eq, "!=": operator.ne, "%": ops.fmod,
 }
 COMPREHENSIONS = frozenset({ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC})
 _Undefined = ops.Undefined

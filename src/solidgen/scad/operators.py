@@ -11,6 +11,7 @@ import math
 import sys
 from collections.abc import Callable, Iterable
 from itertools import chain
+import operator
 from operator import mul as _times
 
 from solidgen.scad import utf8
@@ -72,8 +73,16 @@ def equals(a: Value, b: Value) -> bool:
     if kind is tuple and type(b) is tuple:
         if len(a) != len(b):
             return False
+        if len(a) <= 4:  # points and small vectors: a loop costs less than map's setting up
+            for x, y in zip(a, b):
+                if type(x) is float and type(y) is float:
+                    if x != y:
+                        return False
+                elif not equals(x, y):
+                    return False
+            return True
         if _FLOATS.issuperset(map(type, a)) and _FLOATS.issuperset(map(type, b)):
-            return all(map(float.__eq__, a, b))  # float's own ==: nan is not nan, even the same object
+            return all(map(operator.eq, a, b))  # float ==, pair by pair: nan is not nan, even the same object
         return all(map(equals, a, b))
     if isinstance(a, bool) or isinstance(b, bool):
         return isinstance(a, bool) and isinstance(b, bool) and a == b
@@ -133,7 +142,7 @@ def _add_sub(op: str, a: Value, b: Value) -> object:
         return a + b if op == "+" else a - b  # type: ignore[operator]
     if isinstance(a, tuple) and isinstance(b, tuple):
         if _FLOATS.issuperset(map(type, a)) and _FLOATS.issuperset(map(type, b)):
-            return tuple(map(float.__add__ if op == "+" else float.__sub__, a, b))
+            return tuple(map(operator.add if op == "+" else operator.sub, a, b))
         return tuple(_clean(_add_sub(op, x, y)) for x, y in zip(a, b))
     return _undefined(a, op, b)
 
@@ -385,13 +394,13 @@ def _matrix_product(a: tuple, b: tuple) -> tuple:
 
 def _add(a: Value, b: Value) -> object:
     if type(a) is tuple and type(b) is tuple and _floats(a) and _floats(b):
-        return tuple(map(float.__add__, a, b))
+        return tuple(map(operator.add, a, b))
     return _add_sub("+", a, b)
 
 
 def _sub(a: Value, b: Value) -> object:
     if type(a) is tuple and type(b) is tuple and _floats(a) and _floats(b):
-        return tuple(map(float.__sub__, a, b))
+        return tuple(map(operator.sub, a, b))
     return _add_sub("-", a, b)
 
 
