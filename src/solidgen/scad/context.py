@@ -84,6 +84,24 @@ class Scope:
         value = self.lookup(name)
         return UNDEF if value is MISSING else value
 
+    def specials(self, names: tuple[str, ...]) -> list[Value]:
+        """Several `$names` from the dynamic scope in one walk (undef where unset): a primitive
+        reads $fn, $fa and $fs, each to the top of a deep tree's chain of scopes."""
+        found: list[Value] = [MISSING] * len(names)
+        left = len(names)
+        scope: Scope | None = self
+        while scope is not None:
+            variables = scope.vars
+            if variables:
+                for i, name in enumerate(names):
+                    if found[i] is MISSING and name in variables:
+                        found[i] = variables[name]
+                        left -= 1
+                if not left:
+                    return found
+            scope = scope.caller if scope.caller is not None else scope.parent
+        return [UNDEF if value is MISSING else value for value in found]
+
     def function(self, name: str) -> UserFunction | None:
         scope: Scope | None = self.home or self
         while scope is not None:

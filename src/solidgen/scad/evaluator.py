@@ -29,7 +29,7 @@ from solidgen.scad.errors import ScadSyntaxError
 from solidgen.scad.expressions import Expressions, message_place
 from solidgen.scad.loader import Loader, read_source
 from solidgen.scad.messages import MessageLog
-from solidgen.scad.modules import BUILTIN_MODULES, PARAMETERS, PRIMITIVES, BuiltinCall, instantiate
+from solidgen.scad.modules import BUILTIN_MODULES, PARAMETERS, PRIMITIVES, BuiltinCall, BuiltinSite, instantiate
 from solidgen.scad.parser import parse
 from solidgen.scad.runtime_errors import ScadRuntimeError
 from solidgen.scad.values import UNDEF, Range, Value
@@ -329,7 +329,8 @@ class Evaluator(Expressions):
         site = self._builtin_sites.get(id(call))
         if site is None:
             site = self._builtin_sites[id(call)] = self._builtin_site(call)
-        _, warn, deprecate_here, directory, written, matching, steps, positional, specials = site
+        _, place, matching, steps, positional, specials = site
+        warn = place.warn
         warn_args = self.local_warner(call.pos, scope) if self.libraries else warn
         bound = None
         if matching is None:  # solidgen's own modules: evaluated as written, bound by the module
@@ -349,39 +350,35 @@ class Evaluator(Expressions):
                 self.warn(f"module {call.name}() does not support child modules", call.pos)
         else:
             mark = len(log)
-            children = tuple(self.run_body(call.children, inner, directory))
+            children = tuple(self.run_body(call.children, inner, place.directory))
             later = log[mark:]  # the children's messages come after the builtin's own
             del log[mark:]
-        node = instantiate(self._caught, BuiltinCall(call.name, args, kwargs, children, inner.special, warn,
-                                                     self._fmt.echo_repr, warn_args=warn_args, bound=bound,
-                                                     deprecate=self.deprecate, directory=directory,
-                                                     document_root=self.main_dir,
-                                                     check_ranges=self.check_parameter_ranges,
-                                                     line=call.pos[1], note=self.result.log.append,
-                                                     deprecate_here=deprecate_here, written=written))
+        node = instantiate(self._caught, BuiltinCall(place, args, kwargs, children, inner, warn_args, bound))
         if later:
             log.extend(later)
         return [] if node is None else [node]
 
     def _builtin_site(self, call: ast.ModuleCall) -> tuple:
         """What a builtin instantiation needs of its place, made once per call site: (the call, kept
-        alive for its id; warn; deprecate_here; its file's folder; its argument names as written;
-        their matching to the module's PARAMETERS, or None for a module not there; the (key,
-        closure) pairs in evaluation order; the positional arguments' keys as written; the `$` keys)."""
+        alive for its id; its BuiltinSite; its arguments' matching to the module's PARAMETERS, or
+        None for a module not there; the (key, closure) pairs in evaluation order; the positional
+        arguments' keys as written; the `$` keys)."""
         pos = call.pos
         written = tuple(arg.name for arg in call.args)
+        place = BuiltinSite(call.name, self.warner(pos), self._fmt.echo_repr, deprecate=self.deprecate,
+                            note=self.result.log.append, deprecate_here=lambda message: self.deprecate(message, pos),
+                            directory=self.call_directory(pos), document_root=self.main_dir,
+                            check_ranges=self.check_parameter_ranges, line=pos[1], written=written)
         spec = PARAMETERS.get(call.name, MISSING)
         if spec is MISSING:
-            return (call, self.warner(pos), lambda message: self.deprecate(message, pos),
-                    self.call_directory(pos), written, None, (), (), ())
+            return (call, place, None, (), (), ())
         # None: a module that never reads its arguments
         matching = match((), ()) if spec is None else match(written, spec[0], frozenset(spec[0] + spec[1]))
         steps = tuple((key, self.compiled(call.args[index].value)) for key, index in matching.evaluate)
         positional = tuple(key for key, index in sorted(matching.evaluate, key=lambda pair: pair[1])
                            if written[index] is None)
         specials = tuple(key for key, _ in matching.evaluate if key[0] == "$")
-        return (call, self.warner(pos), lambda message: self.deprecate(message, pos),
-                self.call_directory(pos), written, matching, steps, positional, specials)
+        return (call, place, matching, steps, positional, specials)
 
     def user_module(self, user: UserModule, call: ast.ModuleCall, scope: Scope) -> list[N.Node]:
         definition = user.definition

@@ -18,22 +18,17 @@ from solidgen.csg import nodes as N
 from solidgen.errors import InvalidArgument, SolidgenError
 from solidgen.scad.extensions import EXTENSION_MODULES, lazy_module
 from solidgen.scad.format import str_text
+from solidgen.scad.context import Scope
 from solidgen.scad.values import UNDEF, Value, c_int
 
 
-@dataclass
-class BuiltinCall:
-    """One instantiation of a builtin module, its arguments evaluated and children made."""
+@dataclass(frozen=True, slots=True)
+class BuiltinSite:
+    """What one call site of a builtin module gives each of its instantiations (made once per site)."""
 
     name: str
-    args: list[Value]
-    kwargs: dict[str, Value]
-    children: tuple[N.Node, ...]
-    special: Callable[[str], Value]
     warn: Callable[[str], None]
     show: Callable[[Value], str] = repr
-    params: dict[str, Value] = field(default_factory=dict)
-    warn_args: Callable[[str], None] | None = None  # argument-binding warnings (default: warn)
     deprecate: Callable[[str], None] = field(default=lambda message: None)
     note: Callable[[str], None] = field(default=lambda line: None)  # a plain line, as OpenSCAD's notes
     deprecate_here: Callable[[str], None] = field(default=lambda message: None)  # ... at the call
@@ -43,7 +38,48 @@ class BuiltinCall:
     line: int = 0  # the call's line (OpenSCAD names it when an imported file is missing)
     # the argument names in the order written (None: positional); None: positional ones, then `kwargs`
     written: tuple[str | None, ...] | None = None
-    bound: dict[str, Value] | None = None  # the arguments matched to parameters before they were evaluated
+
+
+def _from_site(name: str) -> property:
+    return property(lambda call: getattr(call.site, name), doc=f"The call site's `{name}` (BuiltinSite).")
+
+
+class BuiltinCall:
+    """One instantiation of a builtin module, its arguments evaluated and children made.
+
+    A plain __slots__ class, its place's constants in `site` (one per call site): a `.scad`
+    tree makes one of these per builtin module instance.
+    """
+
+    __slots__ = ("site", "args", "kwargs", "children", "scope", "warn_args", "bound", "params")
+
+    def __init__(self, site: BuiltinSite, args: list[Value], kwargs: dict[str, Value],
+                 children: tuple[N.Node, ...], scope: Scope, warn_args: Callable[[str], None] | None = None,
+                 bound: dict[str, Value] | None = None) -> None:
+        self.site = site
+        self.args = args
+        self.kwargs = kwargs
+        self.children = children
+        self.scope = scope  # the instantiation's scope: its `$` variables (`special`)
+        self.warn_args = warn_args  # argument-binding warnings (default: warn)
+        self.bound = bound  # the arguments matched to parameters before they were evaluated
+        self.params: dict[str, Value] = {}
+
+    name = _from_site("name")
+    warn = _from_site("warn")
+    show = _from_site("show")
+    deprecate = _from_site("deprecate")
+    note = _from_site("note")
+    deprecate_here = _from_site("deprecate_here")
+    directory = _from_site("directory")
+    document_root = _from_site("document_root")
+    check_ranges = _from_site("check_ranges")
+    line = _from_site("line")
+    written = _from_site("written")
+
+    def special(self, name: str) -> Value:
+        """A `$` variable as the instantiation sees it (undef when unset)."""
+        return self.scope.special(name)
 
     def bind(self, *names: str, also: tuple[str, ...] = ()) -> dict[str, Value]:
         """The arguments bound to parameters as OpenSCAD 2021.01 binds them ($ names left out).
@@ -120,12 +156,13 @@ def _flag(value: Value) -> bool:
     return value is True
 
 
+_FRAGMENT_NAMES = ("$fn", "$fa", "$fs")
+
+
 def _specials(call: BuiltinCall) -> dict[str, float]:
-    out = {}
-    for key, default in (("fn", 0.0), ("fa", 12.0), ("fs", 2.0)):
-        value = call.kwargs.get("$" + key, call.special("$" + key))
-        out[key] = value if isinstance(value, float) else default
-    return out
+    fn, fa, fs = call.scope.specials(_FRAGMENT_NAMES)  # the call's own $ arguments are in its scope
+    return {"fn": fn if type(fn) is float else 0.0, "fa": fa if type(fa) is float else 12.0,
+            "fs": fs if type(fs) is float else 2.0}
 
 
 _F_MINIMUM = 0.01
@@ -135,11 +172,11 @@ PRIMITIVES = {"cube", "sphere", "cylinder", "polyhedron", "square", "circle", "p
 def _primitive_specials(call: BuiltinCall) -> dict[str, float]:
     """$fn/$fa/$fs as OpenSCAD's primitives read them: a non-number is 0, and $fs and $fa
     below 0.01 are clamped with its warning (for every primitive, even a cube)."""
-    out = {}
-    for key in ("fn", "fs", "fa"):
-        value = call.kwargs.get("$" + key, call.special("$" + key))
-        out[key] = value if isinstance(value, float) else 0.0
-        if key != "fn" and out[key] < _F_MINIMUM:
+    fn, fa, fs = call.scope.specials(_FRAGMENT_NAMES)  # the call's own $ arguments are in its scope
+    out = {"fn": fn if type(fn) is float else 0.0}
+    for key, value in (("fs", fs), ("fa", fa)):  # warned of in this order
+        out[key] = value if type(value) is float else 0.0
+        if out[key] < _F_MINIMUM:
             call.warn(f"${key} too small - clamping to {_F_MINIMUM:f}")
             out[key] = _F_MINIMUM
     return out
