@@ -288,10 +288,14 @@ def _matrix_node(m: np.ndarray, nodes: tuple) -> N.Node:
 
 
 def translate(v: Sequence[Number], *nodes: N.Node | Iterable[N.Node]) -> N.Node:
-    # written out, not through numpy: translations are the most common node of a .scad tree
     x, y, z = ([float(c) for c in v] + [0.0, 0.0, 0.0])[:3]
-    return N.MultMatrix.frozen(_nodes(nodes), matrix=((1.0, 0.0, 0.0, x), (0.0, 1.0, 0.0, y), (0.0, 0.0, 1.0, z),
-                                                      (0.0, 0.0, 0.0, 1.0)))
+    return N.MultMatrix.frozen(_nodes(nodes), matrix=translation(x, y, z))
+
+
+def translation(x: float, y: float, z: float) -> tuple[tuple[float, ...], ...]:
+    """The 4x4 matrix (rows) of a move by floats x, y, z, written out, not through numpy:
+    translations are the most common node of a .scad tree."""
+    return (1.0, 0.0, 0.0, x), (0.0, 1.0, 0.0, y), (0.0, 0.0, 1.0, z), (0.0, 0.0, 0.0, 1.0)
 
 
 def rotate(a: Number | Sequence[Number], *nodes: N.Node | Iterable[N.Node],

@@ -78,6 +78,7 @@ class _Body:
     modules: list[ast.ModuleDef]
     instances: list[ast.Statement]
     uses: list[tuple[ast.Use, Path | None]]
+    plain: bool = False  # instantiations only (most bodies): nothing to define or assign
 
 
 class Evaluator(Expressions):
@@ -155,6 +156,7 @@ class Evaluator(Expressions):
         for found in reversed(read):
             read[found] = self._library(found)
         made.uses = [(stmt, found if found is None else read[found]) for stmt, found in made.uses]
+        made.plain = not (made.assignments or made.functions or made.modules or made.uses)
         self._bodies[id(statements)] = (statements, made)
         return made
 
@@ -226,15 +228,16 @@ class Evaluator(Expressions):
                  defines: dict[str, Value] | None = None) -> list[N.Node]:
         """Define, assign, then instantiate: one scope's statements in OpenSCAD's order."""
         body = self.body(statements, directory)
-        self.define(body, scope)
-        for stmt in body.assignments:
-            if defines is not None and stmt.name in defines:
-                scope.vars[stmt.name] = defines[stmt.name]
-            else:
-                scope.vars[stmt.name] = self.expr(stmt.value, scope)
-        if defines is not None:
-            for name, value in defines.items():
-                scope.vars.setdefault(name, value)
+        if not body.plain or defines is not None:
+            self.define(body, scope)
+            for stmt in body.assignments:
+                if defines is not None and stmt.name in defines:
+                    scope.vars[stmt.name] = defines[stmt.name]
+                else:
+                    scope.vars[stmt.name] = self.expr(stmt.value, scope)
+            if defines is not None:
+                for name, value in defines.items():
+                    scope.vars.setdefault(name, value)
         nodes: list[N.Node] = []
         for stmt in body.instances:
             nodes.extend(self.statement(stmt, scope))
@@ -282,7 +285,7 @@ class Evaluator(Expressions):
                 branch = stmt.then if self._ops.is_true(self.expr(stmt.cond, scope)) else stmt.otherwise
                 if branch is None:
                     return []  # a false `if` without `else` makes no node at all
-                return [N.made_at(api.group(self.run_body(branch, Scope(parent=scope), self.call_directory(stmt.pos))),
+                return [N.made_at(_group(self.run_body(branch, Scope(parent=scope), self.call_directory(stmt.pos))),
                                   functools.partial(message_place, stmt.pos, self.main_dir))]
             finally:
                 self.calls.pop()
@@ -399,7 +402,7 @@ class Evaluator(Expressions):
                 self.depth -= 1
         finally:
             self.stack.pop()
-        return [api.group(nodes)]
+        return [_group(nodes)]
 
     def _overwritten_parameters(self, definition: ast.ModuleDef) -> tuple[ast.Assignment, ...]:
         """The module body's assignments of a literal to one of its parameters (OpenSCAD warns of each
@@ -428,22 +431,22 @@ class Evaluator(Expressions):
             self.variable_names.update(arg.name for arg in call.args if arg.name is not None)
             inner = Scope(parent=scope, vars={arg.name: self.expr(arg.value, scope)
                                               for arg in call.args if arg.name is not None})
-            return [api.group(self.run_body(call.children, inner, directory))]
+            return [_group(self.run_body(call.children, inner, directory))]
         if name in ("for", "intersection_for"):
             nodes: list[N.Node] = []
             for inner in self.loop_scopes(call.args, scope, call.pos):  # not on parent_module's stack
                 nodes.extend(self.run_body(call.children, inner, directory))
-            return [api.intersection(nodes) if name == "intersection_for" else api.group(nodes)]
+            return [api.intersection(nodes) if name == "intersection_for" else _group(nodes)]
         if name == "let":
             inner = self.let_scope(call.args, scope, call.pos)
-            return [api.group(self.run_body(call.children, inner, directory))]
+            return [_group(self.run_body(call.children, inner, directory))]
         if name == "echo":
             self.echo(call.args, scope)
         else:
             self.check_assert(call.args, scope, call.pos)
         if not call.children:
             return []
-        return [api.group(self.run_body(call.children, Scope(parent=scope), directory))]
+        return [_group(self.run_body(call.children, Scope(parent=scope), directory))]
 
     def _child_index(self, call: ast.ModuleCall, scope: Scope) -> int | None:
         """child(n)'s index (0 by default); None, with OpenSCAD's warning, when negative."""
@@ -506,7 +509,7 @@ class Evaluator(Expressions):
         if single:
             self._one_child = nodes
             return nodes
-        return [api.group(nodes)]
+        return [_group(nodes)]
 
     # ------------------------------------------------------------------ a whole file
 
@@ -552,6 +555,11 @@ class Evaluator(Expressions):
         if view:
             self.unplaced_warning("Viewall and autocenter disabled in favor of $vp*")
 
+
+
+def _group(nodes: list[N.Node]) -> N.Node:
+    """api.group of the evaluator's own list of nodes, without api's flattening and checks."""
+    return N.Group.frozen(tuple(nodes))
 
 
 def _shown(file: str) -> str:

@@ -132,9 +132,12 @@ def num(value: Value) -> float | None:
 
 def vec(value: Value, n: int) -> tuple[float, ...] | None:
     """A vector of exactly n numbers, or None."""
-    if isinstance(value, tuple) and len(value) == n and all(isinstance(v, float) for v in value):
+    if type(value) is tuple and len(value) == n and _FLOATS.issuperset(map(type, value)):
         return value
     return None
+
+
+_FLOATS = frozenset((float,))
 
 
 def _positive(x: float) -> bool:
@@ -260,7 +263,7 @@ def cylinder(call: BuiltinCall) -> N.Node:
             call.warn(f"cylinder(r1={shown[0]}, r2={shown[1]}, ...)")
     # OpenSCAD keeps a cylinder with negative h or radii in the tree (it renders as nothing),
     # where api.cylinder would refuse it
-    return N.Cylinder(h=1.0 if h is None else h, r1=r1, r2=r2, center=_flag(p.get("center")), **specials)
+    return N.Cylinder.frozen(h=1.0 if h is None else h, r1=r1, r2=r2, center=_flag(p.get("center")), **specials)
 
 
 def _points(value: Value, n: int) -> tuple[tuple[float, ...], ...] | None:
@@ -392,7 +395,7 @@ def translate(call: BuiltinCall) -> N.Node:
     if not found or not all(map(math.isfinite, found)):  # OpenSCAD then leaves the children in place
         call.warn(f"Unable to convert translate({call.show(v)}) parameter to a vec3 or vec2 of numbers")
         found = (0.0, 0.0, 0.0)
-    return api.translate(found, call.children)
+    return N.MultMatrix.frozen(call.children, matrix=api.translation(*found))
 
 
 def rotate(call: BuiltinCall) -> N.Node:
