@@ -304,14 +304,21 @@ def openscad_equivalent(node: N.Node) -> N.Node:
     return node
 
 
+_EXTRUSIONS = (N.LinearExtrude, N.RotateExtrude)  # the nodes that may stand for a file (_extruded_file)
+
+
 def _lines(root: N.Node, out: list[str], folder: str | None = None) -> None:
     """Append the dump of `root`, one line a node; iterative, so deep trees cannot overflow."""
     stack: list[tuple[N.Node | None, int]] = [(root, 0)]
+    pop, append = stack.pop, out.append
+    pads = [""]  # pads[depth]: that many tabs
     while stack:
-        node, depth = stack.pop()
-        pad = "\t" * depth
+        node, depth = pop()
+        while depth >= len(pads):
+            pads.append("\t" * len(pads))
+        pad = pads[depth]
         if node is None:  # the end of a node's children
-            out.append(pad + "}")
+            append(pad + "}")
             continue
         prefix = ""
         if isinstance(node, N.Modifier):  # written as a mark before the tabs of the line it marks
@@ -323,12 +330,14 @@ def _lines(root: N.Node, out: list[str], folder: str | None = None) -> None:
         node = openscad_equivalent(node)
         title = node.primitive if isinstance(node, N.Unreadable) else node.name
         head = f"{prefix}{pad}{title}({_args(node, folder)})"
-        if not node.children or _extruded_file(node) is not None:
-            out.append(head + ";")
+        children = node.children
+        if not children or (isinstance(node, _EXTRUSIONS) and _extruded_file(node) is not None):
+            append(head + ";")
             continue
-        out.append(head + " {")
+        append(head + " {")
         stack.append((None, depth))
-        stack.extend((child, depth + 1) for child in reversed(node.children))
+        inner = depth + 1
+        stack.extend([(child, inner) for child in reversed(children)])
 
 
 def dump(node: N.Node | Iterable[N.Node], *, relative_to: str | os.PathLike | None = None) -> str:
