@@ -30,8 +30,8 @@ def echo_repr(value: Value) -> str:
         return "false"
     if isinstance(value, float | int):
         return number(value)
-    if isinstance(value, tuple):
-        return "[" + ", ".join(echo_repr(v) for v in value) + "]"
+    if isinstance(value, tuple):  # numbers, the commonest elements, without a call each
+        return "[" + ", ".join([number(v) if type(v) is float else echo_repr(v) for v in value]) + "]"
     if isinstance(value, Range):
         return f"[{number(value.start)} : {number(value.step)} : {number(value.end)}]"
     if isinstance(value, FunctionValue):
