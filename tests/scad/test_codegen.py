@@ -40,6 +40,22 @@ def generated(source: str, monkeypatch: pytest.MonkeyPatch, after: int = 1) -> l
 
 
 RECORDED = {
+    "indexing_in_loops": (  # lengths of parameters read once before the loop; lists, strings, others
+        'function pick(v, n) = [for (i = [0:n]) v[i]];\n'
+        'function pick2(v) = [for (i = [0:0.5:2]) v[i]];\n'
+        'function first(v, n) = [for (i = [0:n]) v[0]];\n'
+        'function neg(v) = [for (i = [-1:1]) v[i]];\n'
+        'function nested(v) = [for (i = [0:1], j = [0:1]) v[i][j]];\n'
+        'echo(pick([1, 2, 3], 4), pick("abc", 3), pick(undef, 1), pick(5, 1), pick([[1], 2], 1));\n'
+        'echo(pick2([1, 2, 3]), pick2("abc"));\n'
+        'echo(first([7], 1), first("q", 1), first([], 1), first(undef, 0));\n'
+        'echo(neg([1, 2]), neg("ab"));\n'
+        'echo(nested([[1, 2], [3]]), nested("ab"), nested([["xy", 2]]));\n',
+        ['ECHO: [1, 2, 3, undef, undef], ["a", "b", "c", undef], [undef, undef], [undef, undef], [[1], 2]',
+         'ECHO: [1, 1, 2, 2, 3], ["a", "a", "b", "b", "c"]',
+         'ECHO: [7, 7], ["q", "q"], [undef, undef], [undef]',
+         'ECHO: [undef, 1, 2], [undef, "a", "b"]',
+         'ECHO: [1, 2, 3, undef], ["a", undef, "b", undef], ["xy", 2, undef, undef]']),
     "warnings_in_loops_and_calls": (
         'function add(a, b) = a + b;\n'
         'function twice(x) = [for (i = [0:1]) add(x, i)];\n'

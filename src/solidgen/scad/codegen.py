@@ -414,6 +414,10 @@ class _Writer:
         if not all(p.isidentifier() for p in self.params):
             raise Unsupported("a parameter name Python cannot spell")
         self.env = dict(zip(names, self.params))
+        # atoms set outside every comprehension loop (parameters, temporaries written there): they stay
+        # as they are while a loop runs, so what is read of them (lengths) is read once, before it
+        self.outer: set[str] = set(self.params)
+        self.lengths: dict[str, str] = {}  # atom -> its length read before the outermost open loop
         # each parameter's default expression (None: none, undef); a call may leave out any parameter
         self.defaults = [] if definition is None else [
             p[1] if isinstance(p, tuple) else p.default for p in definition.params]
@@ -480,7 +484,20 @@ class _Writer:
         """A temporary holding `text`'s value."""
         name = self.temp()
         self.line(f"{name} = {text}")
+        if not self.loops:
+            self.outer.add(name)
         return name
+
+    def length_of(self, v: str) -> str | None:
+        """Inside a loop, an atom holding len(v) for a `v` set outside every loop (-1 where it holds
+        no list), read once before the outermost loop; None elsewhere."""
+        if not self.loops or v not in self.outer:
+            return None
+        found = self.lengths.get(v)
+        if found is None:
+            found = self.lengths[v] = self.temp("_q")
+            self.hoisted(f"{found} = len({v}) if type({v}) is tuple else -1")
+        return found
 
     @staticmethod
     def scope_vars(env: dict[str, str]) -> str:
@@ -625,13 +642,16 @@ class _Writer:
             if not v.isidentifier() or v in ("True", "False"):
                 v = self.assign(v)  # a literal: subscripting one reads as a mistake to compile()
             literal = float(e.index.value) if type(e.index) is ast.Number else math.nan
+            size = self.length_of(v)
             if literal.is_integer() and 0.0 <= literal < 2.0**31:  # a literal whole index: v[n] where v holds it
                 n = int(literal)
-                return self.assign(f"{v}[{n}] if type({v}) is tuple and len({v}) > {n} else _index({v}, {literal!r})")
+                held = f"{size} > {n}" if size else f"type({v}) is tuple and len({v}) > {n}"
+                return self.assign(f"{v}[{n}] if {held} else _index({v}, {literal!r})")
             i = self.expr(e.index, env, depth)
+            number = "" if i in self.floats else f"type({i}) is float and "
             # -1 < i < 0 (v[0] where v is not empty) is left to _index
-            return self.assign(f"{v}[int({i})] if type({i}) is float and type({v}) is tuple "
-                               f"and 0.0 <= {i} < len({v}) else _index({v}, {i})")
+            within = f"0.0 <= {i} < {size}" if size else f"type({v}) is tuple and 0.0 <= {i} < len({v})"
+            return self.assign(f"{v}[int({i})] if {number}{within} else _index({v}, {i})")
         if kind is ast.Member:
             return self.assign(f"_member({self.expr(e.value, env, depth)}, {e.name!r})")
         if kind is ast.Vector:
@@ -823,6 +843,7 @@ class _Writer:
             values = f"({values} if type({values}) is tuple else _iterate({values}, {pos}))"
         if self.loops == 0:
             self.hoist_at, self.hoist_level = len(self.lines), self.level
+            self.lengths = {}
         return values
 
     # ------------------------------------------------------------------ calls
