@@ -139,3 +139,22 @@ def test_empty_vector_equality_and_cross_as_openscad(after: int, monkeypatch: py
     monkeypatch.delenv("SOLIDGEN_NO_CODEGEN", raising=False)
     monkeypatch.setattr(codegen, "GENERATE_AFTER", after)
     assert outcome(EMPTY_AND_CROSS) == EMPTY_AND_CROSS_RECORDED
+
+
+_PRODUCT_TERMS = st.one_of(st.floats(), st.sampled_from((0.0, -0.0, 1.0, -1.0, math.inf, math.nan)))
+
+
+@given(st.integers(1, 6).flatmap(lambda n: st.tuples(*[st.lists(_PRODUCT_TERMS, min_size=n, max_size=n)] * 3)))
+def test_dot_products_add_left_to_right_from_zero(vectors: tuple) -> None:
+    # the written-out 2, 3 and 4 wide products against the rule: from 0.0, left to right (-0.0 sums to 0)
+    a, b, v = map(tuple, vectors)
+
+    def rule(x: tuple, y: tuple) -> str:
+        total = 0.0
+        for p, q in zip(x, y):
+            total += p * q
+        return repr(total)
+
+    assert repr(ops._dot(a, v)) == rule(a, v)
+    assert [repr(x) for x in ops._dots((a, b), v)] == [rule(a, v), rule(b, v)]
+    assert [repr(x) for x in ops._dots(iter((b,)), a)] == [rule(b, a)]

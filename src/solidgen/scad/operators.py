@@ -350,22 +350,53 @@ def _apply(op: str, a: Value, b: Value) -> object:
 # element-by-element rules above (and their exact messages) for anything else.
 
 if sys.version_info < (3, 12):
-    def _dot(a: tuple, b: tuple) -> float:
+    def _dot_any(a: tuple, b: tuple) -> float:
         """Σ a[i]*b[i] added left to right from 0.0 (sum() of floats does just that before 3.12)."""
         return sum(map(_times, a, b))
 
-    def _dots(rows: Iterable[tuple], v: tuple) -> list[float]:
-        """[_dot(row, v) for row in rows], without a Python call per row."""
+    def _dots_any(rows: Iterable[tuple], v: tuple) -> list[float]:
         return [sum(map(_times, row, v)) for row in rows]
 else:  # pragma: no cover - sum() of floats is compensated from 3.12 on; OpenSCAD's is not
-    def _dot(a: tuple, b: tuple) -> float:
+    def _dot_any(a: tuple, b: tuple) -> float:
         total = 0.0
         for x, y in zip(a, b):
             total += x * y
         return total
 
-    def _dots(rows: Iterable[tuple], v: tuple) -> list[float]:
-        return [_dot(row, v) for row in rows]
+    def _dots_any(rows: Iterable[tuple], v: tuple) -> list[float]:
+        return [_dot_any(row, v) for row in rows]
+
+
+# Points and transforms are 2, 3 and 4 wide: written out, the same additions in the same order
+# (from 0.0, left to right, so -0.0 products still sum to 0) cost a third of map and sum.
+
+def _dot(a: tuple, b: tuple) -> float:
+    """Σ a[i]*b[i] of two float vectors of one length, added left to right from 0.0 (as OpenSCAD)."""
+    width = len(a)
+    if width == 3:
+        x, y, z = a
+        p, q, r = b
+        return 0.0 + x * p + y * q + z * r
+    if width == 2:
+        x, y = a
+        p, q = b
+        return 0.0 + x * p + y * q
+    return _dot_any(a, b)
+
+
+def _dots(rows: Iterable[tuple], v: tuple) -> list[float]:
+    """[_dot(row, v) for row in rows], without a Python call per row (each row as long as `v`)."""
+    width = len(v)
+    if width == 3:
+        x, y, z = v
+        return [0.0 + a * x + b * y + c * z for a, b, c in rows]
+    if width == 4:
+        x, y, z, w = v
+        return [0.0 + a * x + b * y + c * z + d * w for a, b, c, d in rows]
+    if width == 2:
+        x, y = v
+        return [0.0 + a * x + b * y for a, b in rows]
+    return _dots_any(rows, v)
 
 
 def _floats(v: tuple) -> bool:
@@ -374,7 +405,7 @@ def _floats(v: tuple) -> bool:
 
 def _matrix(m: tuple, width: int) -> bool:
     """Whether every row of `m` is a tuple of `width` floats (row types, lengths, then elements, each in C)."""
-    return (_TUPLES.issuperset(map(type, m)) and all(map(width.__eq__, map(len, m)))
+    return (_TUPLES.issuperset(map(type, m)) and {width}.issuperset(map(len, m))
             and _FLOATS.issuperset(map(type, chain.from_iterable(m))))
 
 
