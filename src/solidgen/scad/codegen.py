@@ -254,7 +254,8 @@ class Generator:
             spread(ev, out, inner, pos)
 
         iterate = ev.iterate
-        short = [tuple(map(float, range(n + 1))) for n in range(_SHORT)]
+        # short[s][e]: the values of [s:e] for 0 <= s <= e < _SHORT, made once
+        short = [[tuple(map(float, range(s, e + 1))) for e in range(_SHORT)] for s in range(_SHORT)]
 
         def span(make: Callable, start: Any, end: Any, pos: ast.Pos) -> Any:
             """What a loop over `[start:end]` (or `[start:1:end]`) goes through: for whole numbers
@@ -262,8 +263,8 @@ class Generator:
             warn nor swap them)."""
             if type(start) is float and type(end) is float and start <= end and start.is_integer() \
                     and end.is_integer() and -2.0**31 < start and end < 2.0**31 and end - start < MAX_RANGE:
-                if start == 0.0 and end < _SHORT and math.copysign(1.0, start) == 1.0:
-                    return short[int(end)]  # [0:n-1] for small n (BOSL2's [0:1:len(p)-1]): made once
+                if 0.0 <= start and end < _SHORT and math.copysign(1.0, start) == 1.0:
+                    return short[int(start)][int(end)]  # BOSL2's [0:1:len(p)-1] and [1:len(p)-1]
                 values = list(map(float, range(int(start), int(end) + 1)))
                 values[0] = start  # the first is begin itself (-0 stays -0)
                 return values

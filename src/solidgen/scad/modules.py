@@ -16,9 +16,9 @@ from solidgen import api
 from solidgen.colors import parse_color
 from solidgen.csg import nodes as N
 from solidgen.errors import InvalidArgument, SolidgenError
+from solidgen.scad.context import Scope
 from solidgen.scad.extensions import EXTENSION_MODULES, lazy_module
 from solidgen.scad.format import str_text
-from solidgen.scad.context import Scope
 from solidgen.scad.values import UNDEF, Value, c_int
 
 
