@@ -47,9 +47,11 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from multiprocessing.connection import wait
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -238,15 +240,26 @@ def _forkserver() -> multiprocessing.context.ForkServerContext:
     return context
 
 
+# A forked process's exit status is 8 bytes the forkserver writes once to a pipe, and whichever
+# thread reads it first keeps it: Process.start() reads those of the other processes still
+# running (multiprocessing's clean-up of finished children), so two threads could read one pipe
+# at once and the loser saw its case exit 255. Starting and joining hold this lock; a thread
+# waits for its process to end without it.
+_STATUS_LOCK = threading.Lock()
+
+
 def _run_forked(argv: list[str], scratch: str, timeout: float) -> tuple[int | None, str]:
     """(exit code, or None past `timeout`; stdout and stderr) of the CLI on `argv` in a forked process."""
     log = os.path.join(scratch, "output.log")
     process = _forkserver().Process(target=exec, args=(_CHILD, {"CWD": scratch, "LOG": log, "ARGV": argv}))
-    process.start()
-    process.join(timeout)
-    if process.is_alive():
-        process.kill()
+    with _STATUS_LOCK:
+        process.start()
+    ended = wait([process.sentinel], timeout)
+    with _STATUS_LOCK:
+        if not ended:
+            process.kill()
         process.join()
+    if not ended:
         return None, ""
     return process.exitcode, (Path(log).read_bytes().decode("utf-8", "replace") if os.path.exists(log) else "")
 
