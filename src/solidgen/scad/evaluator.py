@@ -354,8 +354,9 @@ class Evaluator(Expressions):
         else:
             mark = len(log)
             children = tuple(self.run_body(call.children, inner, place.directory))
-            later = log[mark:]  # the children's messages come after the builtin's own
-            del log[mark:]
+            if len(log) > mark:
+                later = log[mark:]  # the children's messages come after the builtin's own
+                del log[mark:]
         node = instantiate(self._caught, BuiltinCall(place, args, kwargs, children, inner, warn_args, bound))
         if later:
             log.extend(later)

@@ -741,7 +741,8 @@ def instantiate(caught: list | None, call: BuiltinCall) -> N.Node | None:
     except (SolidgenError, ValueError, TypeError, OverflowError) as error:
         call.warn(f"{call.name}(): {error}")
         node = None
-    for item in caught[mark:]:
-        call.warn(str(item.message))
-    del caught[mark:]
+    if len(caught) > mark:
+        for item in caught[mark:]:
+            call.warn(str(item.message))
+        del caught[mark:]
     return node
