@@ -40,6 +40,20 @@ def generated(source: str, monkeypatch: pytest.MonkeyPatch, after: int = 1) -> l
 
 
 RECORDED = {
+    "comparisons_in_loops": (  # a bool, or undef with its warning; the bound's type read once per loop
+        'function lt(a, v) = [for (x = v) if (x < a) x];\n'
+        'function ge(a, v) = [for (x = v) x >= a ? 1 : 0];\n'
+        'echo(lt(2, [1, 3, "a", [0], undef, 1.5]), lt("b", ["a", "c", 1]), lt([1], [[0], [2], 1]));\n'
+        'echo(ge(2, [1, 3, "a"]), ge(undef, [1]), ge(true, [false, true]));\n',
+        ["WARNING: undefined operation (string < number) in file t.scad, line 1",
+         "WARNING: undefined operation (vector < number) in file t.scad, line 1",
+         "WARNING: undefined operation (undefined < number) in file t.scad, line 1",
+         "WARNING: undefined operation (number < string) in file t.scad, line 1",
+         "WARNING: undefined operation (number < vector) in file t.scad, line 1",
+         'ECHO: [1, 1.5], ["a"], [[0]]',
+         "WARNING: undefined operation (string >= number) in file t.scad, line 2",
+         "WARNING: undefined operation (number >= undefined) in file t.scad, line 2",
+         "ECHO: [0, 1, 0], [0], [0, 1]"]),
     "indexing_in_loops": (  # lengths of parameters read once before the loop; lists, strings, others
         'function pick(v, n) = [for (i = [0:n]) v[i]];\n'
         'function pick2(v) = [for (i = [0:0.5:2]) v[i]];\n'

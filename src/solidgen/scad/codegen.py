@@ -74,6 +74,7 @@ _FALLBACK: Any = object()  # a call site's target: the closure of the call
 _BUILTIN: Any = object()  # a call site's target: the builtin, generated inline
 _SHORT = 16  # loops over [0:n-1] up to this long use one tuple of the values
 _FAST = frozenset(("+", "-", "*", "<", "<=", ">", ">="))
+_COMPARISONS = frozenset(("<", "<=", ">", ">="))
 _COMPREHENSIONS = (ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC)
 
 
@@ -419,6 +420,8 @@ class _Writer:
         # as they are while a loop runs, so what is read of them (lengths) is read once, before it
         self.outer: set[str] = set(self.params)
         self.lengths: dict[str, str] = {}  # atom -> its length read before the outermost open loop
+        self.float_tests: dict[str, str] = {}  # atom -> whether it is a number, read there too
+        self.comparisons: set[str] = set()  # atoms holding a comparison's value: a bool or undef
         # each parameter's default expression (None: none, undef); a call may leave out any parameter
         self.defaults = [] if definition is None else [
             p[1] if isinstance(p, tuple) else p.default for p in definition.params]
@@ -489,6 +492,17 @@ class _Writer:
             self.outer.add(name)
         return name
 
+    def is_float(self, x: str) -> str:
+        """The test that atom `x` holds a number; inside a loop, for an `x` set outside every loop,
+        a flag set once before the outermost loop."""
+        if not self.loops or x not in self.outer:
+            return f"type({x}) is float"
+        found = self.float_tests.get(x)
+        if found is None:
+            found = self.float_tests[x] = self.temp("_f")
+            self.hoisted(f"{found} = type({x}) is float")
+        return found
+
     def length_of(self, v: str) -> str | None:
         """Inside a loop, an atom holding len(v) for a `v` set outside every loop (-1 where it holds
         no list), read once before the outermost loop; None elsewhere."""
@@ -539,6 +553,8 @@ class _Writer:
     def truth(self, atom: str) -> str:
         if atom in self.bools:
             return atom
+        if atom in self.comparisons:  # undef is false
+            return f"({atom} is True)"
         return f"({atom} if type({atom}) is bool else _truth({atom}))"
 
     def boolean(self, text: str) -> str:
@@ -708,8 +724,12 @@ class _Writer:
         a = self.expr(e.left, env, depth)
         if a in self.floats and b in self.floats:
             return self.float_binary(op, a, b, e.pos)
-        guard = " and ".join(f"type({x}) is float" for x in (a, b) if x not in self.floats) or "True"
+        guard = " and ".join(self.is_float(x) for x in (a, b) if x not in self.floats) or "True"
         general = f"_bin({op!r}, {a}, {b}, {self.const(e.pos)}, _parent)"
+        if op in _COMPARISONS:  # a bool, or undef where the operands do not compare
+            result = self.assign(f"({a} {op} {b}) if {guard} else {general}")
+            self.comparisons.add(result)
+            return result
         if op in _FAST:
             return self.assign(f"({a} {op} {b}) if {guard} else {general}")
         if op == "==" or op == "!=":
@@ -844,7 +864,7 @@ class _Writer:
             values = f"({values} if type({values}) is tuple else _iterate({values}, {pos}))"
         if self.loops == 0:
             self.hoist_at, self.hoist_level = len(self.lines), self.level
-            self.lengths = {}
+            self.lengths, self.float_tests = {}, {}
         return values
 
     # ------------------------------------------------------------------ calls
