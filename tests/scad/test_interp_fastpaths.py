@@ -155,6 +155,6 @@ def test_dot_products_add_left_to_right_from_zero(vectors: tuple) -> None:
             total += p * q
         return repr(total)
 
-    assert repr(ops._dot(a, v)) == rule(a, v)
+    assert repr(ops.dot(a, v)) == rule(a, v)
     assert [repr(x) for x in ops._dots((a, b), v)] == [rule(a, v), rule(b, v)]
     assert [repr(x) for x in ops._dots(iter((b,)), a)] == [rule(b, a)]

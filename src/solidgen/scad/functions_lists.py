@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 from solidgen.scad import utf8
 from solidgen.scad.format import echo_repr, str_text
-from solidgen.scad.operators import equals, is_true, binary
+from solidgen.scad.operators import binary, dot, equals, is_true
 from solidgen.scad.values import UNDEF, Range, Value
 
 if TYPE_CHECKING:
@@ -82,6 +82,8 @@ def norm(call: Call) -> Value:
     v = args[0]
     if not isinstance(v, tuple):
         return UNDEF
+    if _FLOATS.issuperset(map(type, v)):  # the loop's sum, in its order, without a call an element
+        return math.sqrt(dot(v, v))
     total = 0.0
     for x in v:
         if not _is_num(x):

@@ -370,7 +370,7 @@ else:  # pragma: no cover - sum() of floats is compensated from 3.12 on; OpenSCA
 # Points and transforms are 2, 3 and 4 wide: written out, the same additions in the same order
 # (from 0.0, left to right, so -0.0 products still sum to 0) cost a third of map and sum.
 
-def _dot(a: tuple, b: tuple) -> float:
+def dot(a: tuple, b: tuple) -> float:
     """Σ a[i]*b[i] of two float vectors of one length, added left to right from 0.0 (as OpenSCAD)."""
     width = len(a)
     if width == 3:
@@ -385,7 +385,7 @@ def _dot(a: tuple, b: tuple) -> float:
 
 
 def _dots(rows: Iterable[tuple], v: tuple) -> list[float]:
-    """[_dot(row, v) for row in rows], without a Python call per row (each row as long as `v`)."""
+    """[dot(row, v) for row in rows], without a Python call per row (each row as long as `v`)."""
     width = len(v)
     if width == 3:
         x, y, z = v
@@ -415,7 +415,7 @@ def _rows_of_floats(m: tuple) -> bool:
 
 
 def _matrix_product(a: tuple, b: tuple) -> tuple:
-    """a * b for matrices of floats that fit: each entry the row·column _dot. Tall `a` (BOSL2's point
+    """a * b for matrices of floats that fit: each entry the row·column dot. Tall `a` (BOSL2's point
     lists times a transform) goes column by column, one pass over its rows per column."""
     columns = list(zip(*b))
     if len(a) > len(columns) > 0:
@@ -448,7 +448,7 @@ def _mul_fast(a: Value, b: Value) -> object:
             if type(fa) is float:
                 if type(fb) is float:  # vector . vector
                     if len(a) == len(b) and _floats(a) and _floats(b):
-                        return _dot(a, b)
+                        return dot(a, b)
                 elif type(fb) is tuple and len(a) == len(b) and _floats(a) and _matrix(b, len(fb)):
                     return tuple(_dots(zip(*b), a))  # vector * matrix (x*y is y*x, exactly)
             elif type(fa) is tuple:
