@@ -13,7 +13,7 @@ A missing, damaged or foreign entry is a miss, and a folder that cannot be writt
 is skipped: the cache only ever saves time. The folder holds at most `MAX_ENTRIES`:
 past that, the first write of a process removes the older half (by modification time).
 
-hashlib and marshal are imported with the first generated function, not with the
+marshal is imported with the first generated function, not with the
 interpreter (a preview or an echo-only run never needs them).
 """
 
@@ -23,7 +23,7 @@ import os
 from pathlib import Path
 from types import CodeType
 
-from solidgen.scad.loader import cache_dir
+from solidgen.scad.loader import blake2b, cache_dir
 
 _MAGIC = b"solidgen-code\n"
 _DIGEST = 16
@@ -40,10 +40,9 @@ def compiled(source: str, filename: str) -> CodeType:
     folder = _folder()
     if folder is None:
         return compile(source, filename, "exec")
-    import hashlib
     import importlib.util
 
-    name = hashlib.blake2b(b"\0".join((importlib.util.MAGIC_NUMBER, filename.encode("utf-8", "surrogatepass"),
+    name = blake2b(b"\0".join((importlib.util.MAGIC_NUMBER, filename.encode("utf-8", "surrogatepass"),
                                        source.encode("utf-8", "surrogatepass"))), digest_size=_DIGEST).hexdigest()
     entry = folder / f"{name}.code"
     code = _read(entry)
@@ -60,7 +59,6 @@ def _folder() -> Path | None:
 
 def _read(entry: Path) -> CodeType | None:
     """The code stored in `entry`, or None where it is missing or not whole."""
-    import hashlib
     import marshal
 
     try:
@@ -69,7 +67,7 @@ def _read(entry: Path) -> CodeType | None:
         return None
     head = len(_MAGIC) + _DIGEST
     body = data[head:]
-    if data[:len(_MAGIC)] != _MAGIC or data[len(_MAGIC):head] != hashlib.blake2b(body, digest_size=_DIGEST).digest():
+    if data[:len(_MAGIC)] != _MAGIC or data[len(_MAGIC):head] != blake2b(body, digest_size=_DIGEST).digest():
         return None
     try:
         code = marshal.loads(body)
@@ -80,7 +78,6 @@ def _read(entry: Path) -> CodeType | None:
 
 def _write(entry: Path, code: CodeType) -> None:
     """Store `code` atomically (without fsync: a lost entry is compiled again)."""
-    import hashlib
     import marshal
 
     from solidgen.io.atomic import atomic_write
@@ -93,7 +90,7 @@ def _write(entry: Path, code: CodeType) -> None:
         folder.mkdir(parents=True, exist_ok=True)
         if not os.access(folder, os.W_OK):
             raise PermissionError(folder)
-        atomic_write(entry, _MAGIC + hashlib.blake2b(body, digest_size=_DIGEST).digest() + body, durable=False)
+        atomic_write(entry, _MAGIC + blake2b(body, digest_size=_DIGEST).digest() + body, durable=False)
     except OSError:
         _unwritable.add(folder)
         return

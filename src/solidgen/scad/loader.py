@@ -30,6 +30,11 @@ from solidgen.scad import ast
 from solidgen.scad.parser import parse
 from solidgen.scad.utf8 import decode
 
+try:  # hashlib.blake2b itself, without hashlib starting OpenSSL's hashes too (4 ms of a process)
+    from _blake2 import blake2b
+except ImportError:  # a Python without CPython's private module
+    from hashlib import blake2b
+
 BUILTIN_LIBRARY = Path("/usr/share/openscad/libraries")
 
 CACHE_FORMAT = 2
@@ -102,11 +107,9 @@ _PARSER_SOURCES = ("ast.py", "build.py", "fast_literals.py", "fast_parser.py", "
 @functools.cache
 def parser_fingerprint() -> str:
     """A digest of what decides the shape of a parsed tree: solidgen's version, Python's, the parser's sources."""
-    import hashlib
-
     import solidgen
 
-    digest = hashlib.blake2b(digest_size=16)
+    digest = blake2b(digest_size=16)
     digest.update(f"{CACHE_FORMAT}|{getattr(solidgen, '__version__', '?')}|{sys.version}".encode())
     here = Path(__file__).parent  # read as files, not imported: lark's import is not needed for a cache hit
     for name in _PARSER_SOURCES:
@@ -127,14 +130,12 @@ def parse_file(path: Path) -> ast.File:
     folder = cache_dir()
     if folder is None:
         return parse(read_source(path), filename=str(path))
-    import hashlib
-
     stat = os.stat(path)
     data = path.read_bytes()
     key = "\0".join((parser_fingerprint(), str(path), os.path.abspath(path), str(len(data)),
-                      str(stat.st_mtime_ns), hashlib.blake2b(data, digest_size=16).hexdigest())
+                      str(stat.st_mtime_ns), blake2b(data, digest_size=16).hexdigest())
                      ).encode("utf-8", "surrogateescape")
-    entry = folder / (hashlib.blake2b(os.fsencode(os.path.abspath(path)) + b"\0" + os.fsencode(str(path)),
+    entry = folder / (blake2b(os.fsencode(os.path.abspath(path)) + b"\0" + os.fsencode(str(path)),
                                       digest_size=16).hexdigest() + ".ast")
     cached = _read_entry(entry, key, (data, str(path)))
     if cached is not None:
