@@ -417,10 +417,9 @@ class _Writer:
             raise Unsupported("a parameter name Python cannot spell")
         self.env = dict(zip(names, self.params))
         # atoms set outside every comprehension loop (parameters, temporaries written there): they stay
-        # as they are while a loop runs, so what is read of them (lengths) is read once, before it
+        # as they are while a loop runs, so what is read of them is read once, before it (read_once)
         self.outer: set[str] = set(self.params)
-        self.lengths: dict[str, str] = {}  # atom -> its length read before the outermost open loop
-        self.float_tests: dict[str, str] = {}  # atom -> whether it is a number, read there too
+        self.hoisted_reads: dict[str, str] = {}  # a read of an outer atom -> the atom holding it, before the loop
         self.comparisons: set[str] = set()  # atoms holding a comparison's value: a bool or undef
         # each parameter's default expression (None: none, undef); a call may leave out any parameter
         self.defaults = [] if definition is None else [
@@ -492,27 +491,26 @@ class _Writer:
             self.outer.add(name)
         return name
 
-    def is_float(self, x: str) -> str:
-        """The test that atom `x` holds a number; inside a loop, for an `x` set outside every loop,
-        a flag set once before the outermost loop."""
+    def read_once(self, x: str, text: str) -> str | None:
+        """Inside a loop, for an atom `x` set outside every loop, an atom holding `text` (a read of
+        `x`), computed once before the outermost loop; None elsewhere."""
         if not self.loops or x not in self.outer:
-            return f"type({x}) is float"
-        found = self.float_tests.get(x)
+            return None
+        found = self.hoisted_reads.get(text)
         if found is None:
-            found = self.float_tests[x] = self.temp("_f")
-            self.hoisted(f"{found} = type({x}) is float")
+            found = self.hoisted_reads[text] = self.temp("_q")
+            self.hoisted(f"{found} = {text}")
         return found
 
+    def is_float(self, x: str) -> str:
+        """The test that atom `x` holds a number (read once per loop where it can be)."""
+        test = f"type({x}) is float"
+        return self.read_once(x, test) or test
+
     def length_of(self, v: str) -> str | None:
-        """Inside a loop, an atom holding len(v) for a `v` set outside every loop (-1 where it holds
-        no list), read once before the outermost loop; None elsewhere."""
-        if not self.loops or v not in self.outer:
-            return None
-        found = self.lengths.get(v)
-        if found is None:
-            found = self.lengths[v] = self.temp("_q")
-            self.hoisted(f"{found} = len({v}) if type({v}) is tuple else -1")
-        return found
+        """Inside a loop, an atom holding len(v) (-1 where it holds no list) for a `v` set outside
+        every loop; None elsewhere."""
+        return self.read_once(v, f"len({v}) if type({v}) is tuple else -1")
 
     @staticmethod
     def scope_vars(env: dict[str, str]) -> str:
@@ -864,7 +862,7 @@ class _Writer:
             values = f"({values} if type({values}) is tuple else _iterate({values}, {pos}))"
         if self.loops == 0:
             self.hoist_at, self.hoist_level = len(self.lines), self.level
-            self.lengths, self.float_tests = {}, {}
+            self.hoisted_reads = {}
         return values
 
     # ------------------------------------------------------------------ calls
