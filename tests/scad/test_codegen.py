@@ -123,6 +123,14 @@ RECORDED = {
          "WARNING: len() parameter could not be converted in file t.scad, line 1",
          "WARNING: undefined operation (undefined + undefined) in file t.scad, line 1",
          "ECHO: undef, undef, undef"]),
+    "assertion_message_a_local": (
+        'function chk(x) = let(m = str("bad ", x)) assert(x < 3, m) x;\n'
+        'echo(chk(1), chk(2));\n'
+        'echo(chk(5));\n',
+        ["ECHO: 1, 2",
+         "ERROR: Assertion '(x < 3)' failed: \"bad 5\" in file t.scad, line 1",
+         "TRACE: called by 'chk' in file t.scad, line 3",
+         "TRACE: called by 'echo' in file t.scad, line 3"]),
     "assertion_trace": (
         'function deep(n) = n == 0 ? 0 : 1 + deep(n - 1);\n'
         'echo(deep(10), deep(100), deep(1000));\n'
@@ -193,6 +201,9 @@ def test_which_bodies_are_generated(monkeypatch: pytest.MonkeyPatch) -> None:
                                      monkeypatch)
     # a tail call may leave out parameters with defaults: the loop gives them their defaults
     assert _definition_generated("function f(x, n = 0) = x > 0 ? f(x - 1) : n;\necho(f(3));", "f", monkeypatch)
+    # an assert whose message is a local already evaluated has nothing to run for the message
+    assert _definition_generated('function f(x) = let(m = str("bad ", x)) assert(x < 3, m) x;\necho(f(1));', "f",
+                                 monkeypatch)
     # a call naming an argument before positional ones, or naming one given by position, is the
     # closures' to bind; the body around it is generated
     for call in ("p(b = echo(1) x, echo(2) x)", "p(echo(1) x, a = echo(2) x)"):

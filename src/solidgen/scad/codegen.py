@@ -545,7 +545,10 @@ class _Writer:
             quiet = self.const(self.compiler.message_quiet(message))
             self.line(f"elif not _fb({quiet}, _parent, {self.scope_vars(env)}, _dyn, {depth}):")
         self.level += 1
+        header = self.lines[-1]
         self.expr(message, env, depth)  # evaluated for what it says, as OpenSCAD evaluates it
+        if self.lines[-1] is header:  # a message already evaluated (a local): nothing to run
+            self.line("pass")
         self.level -= 1
 
     def truth(self, atom: str) -> str:
