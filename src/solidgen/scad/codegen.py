@@ -147,6 +147,7 @@ class Generator:
         # id(function definition or expression) -> (it, its factory or None)
         self.templates: dict[int, tuple[Any, Callable | None]] = {}
         self.counts: dict[int, tuple[ast.FunctionDef, int]] = {}  # id(def) -> (def, calls so far)
+        self.kinds: dict[int, frozenset[type]] = {}  # id(def) -> node_kinds(its body), until it is generated
         self.globals: dict[str, Any] | None = None  # made on first use: the evaluator is still being set up
 
     def instance(self, fn: UserFunction) -> Callable | None:
@@ -160,10 +161,11 @@ class Generator:
         if entry is None:
             count = self.counts.get(key, (definition, 0))[1] + 1
             # a body with a loop is generated on its first call: that call may be the long one
-            if count < GENERATE_AFTER and not (count == 1 and _loops(definition.body)):
+            kinds = self.kinds.setdefault(key, node_kinds(definition.body)) if count == 1 else self.kinds[key]
+            if count < GENERATE_AFTER and not (count == 1 and not _LOOPS.isdisjoint(kinds)):
                 self.counts[key] = (definition, count)
                 return None
-            entry = self.templates[key] = (definition, self._template(definition))
+            entry = self.templates[key] = (definition, self._template(definition, kinds=self.kinds.pop(key)))
         factory = entry[1]
         fn.generated = None if factory is None else factory(fn.scope)
         return fn.generated
@@ -178,11 +180,12 @@ class Generator:
             return None
         return lambda scope: factory(scope)(scope, ev.depth)
 
-    def _template(self, definition: ast.FunctionDef | None, expression: Any = None) -> Callable | None:
+    def _template(self, definition: ast.FunctionDef | None, expression: Any = None,
+                  kinds: frozenset[type] | None = None) -> Callable | None:
         """The factory (definition scope -> generated function) of `definition` (or of `expression`,
         see _Writer), or None."""
         try:
-            writer = _Writer(self.compiler, definition, expression)
+            writer = _Writer(self.compiler, definition, expression, kinds)
             source = writer.source()
             if source.count("\n") > MAX_SOURCE_LINES:
                 return None
@@ -345,36 +348,31 @@ class Generator:
         }
 
 
-_PARTS: dict[type, tuple[str, ...]] = {}  # an ast node class -> its slots that may hold nodes
+_PARTS: dict[type, tuple[str, ...]] = {}  # a class met in a walk -> its slots that may hold nodes
+_NODES: set[type] = set()  # the ast node classes among them
+_LOOPS = frozenset((ast.LcFor, ast.LcForC))
 
 
-def _occurs(kinds: tuple[type, ...], e: Any) -> bool:
-    """Whether a node of one of `kinds` occurs anywhere in `e` (a walk without recursion)."""
+def node_kinds(e: Any) -> frozenset[type]:
+    """The ast node classes occurring anywhere in `e` (a walk without recursion)."""
+    found: set[type] = set()
     pending = [e]
     while pending:
         e = pending.pop()
-        if isinstance(e, kinds):
-            return True
         kind = type(e)
         if kind is tuple:
             pending.extend(e)
             continue
         parts = _PARTS.get(kind)
         if parts is None:
-            slots = getattr(kind, "__slots__", ()) if issubclass(kind, ast._Node) else ()
-            parts = _PARTS[kind] = tuple(name for name in slots if name != "pos")
-        pending.extend([getattr(e, name) for name in parts])
-    return False
-
-
-def _uses_literal(e: Any) -> bool:
-    """Whether a function literal occurs anywhere in `e`."""
-    return _occurs((ast.FunctionLiteral,), e)
-
-
-def _loops(e: Any) -> bool:
-    """Whether a list comprehension loop occurs anywhere in `e`."""
-    return _occurs((ast.LcFor, ast.LcForC), e)
+            node = issubclass(kind, ast._Node)
+            parts = _PARTS[kind] = tuple(name for name in kind.__slots__ if name != "pos") if node else ()
+            if node:
+                _NODES.add(kind)
+        if kind in _NODES:
+            found.add(kind)
+            pending.extend([getattr(e, name) for name in parts])
+    return frozenset(found)
 
 
 def _plain_default(e: Any) -> bool:
@@ -392,7 +390,8 @@ class _Writer:
     """Writes the Python source of one function definition (see the module docstring), or of one
     expression (`definition` None): a function of the scope it is evaluated in and the depth."""
 
-    def __init__(self, compiler: Compiler, definition: ast.FunctionDef | None, expression: Any = None) -> None:
+    def __init__(self, compiler: Compiler, definition: ast.FunctionDef | None, expression: Any = None,
+                 kinds: frozenset[type] | None = None) -> None:
         self.compiler = compiler
         self.definition = definition
         self.body = expression if definition is None else definition.body
@@ -409,7 +408,7 @@ class _Writer:
         names = () if definition is None else compiler.parameters(definition.params).names
         if len(set(names)) != len(names) or any(name.startswith("$") for name in names):
             raise Unsupported("duplicate or $ parameters")
-        if _uses_literal(self.body):
+        if ast.FunctionLiteral in (node_kinds(self.body) if kinds is None else kinds):
             raise Unsupported("function literal")
         # Python parameters named after OpenSCAD's: a call with named arguments passes them by keyword
         self.params = [f"v_{name}" for name in names]
