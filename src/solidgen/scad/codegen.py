@@ -26,8 +26,8 @@ instead, in which
   parameters; named ones, passed as Python keywords, each naming a parameter after
   the positional ones, none twice, none `$`); where two or more arguments could warn
   or echo, they are evaluated in OpenSCAD's order (argument_order); the recursion depth
-  travels as an argument; the call stack `ev.calls` for TRACE lines is kept as the
-  closures keep it;
+  travels as an argument; a call's frame joins an error's TRACE lines as the error
+  leaves it (the closures' call stack `ev.calls` stays as it is);
 - a call in tail position of the function's own name loops (OpenSCAD's tail call
   elimination by name);
 - inside a comprehension loop, what a builtin's name resolves to and the reads of the
@@ -318,7 +318,7 @@ class Generator:
         def recursion(target: Callable, pos: ast.Pos) -> None:  # pos: the call's, as OpenSCAD names it
             definition = target.definition
             ev.depth = 0
-            raise ev.recursion_error(definition.name, pos)
+            raise ev.recursion_error(definition.name, pos, call_on_stack=False)
 
         def tail_defaults(args: tuple, left_out: tuple, parent: Scope, variables: dict, dyn: Scope,
                           depth: int) -> dict:
@@ -944,19 +944,20 @@ class _Writer:
 
     def direct(self, e: ast.Call, env: dict[str, str], depth: str, target: str, result: str,
                expected: tuple[str, ...]) -> None:
-        """The call of a generated function: on the call stack and one level deeper before its
-        arguments are evaluated (as the closures' call_user does)."""
-        self.line(f"_calls.append({self.const((e.callee.name, e.pos))})")
+        """The call of a generated function, one level deeper before its arguments are evaluated (as
+        the closures' call_user does). Its frame joins the TRACE of an error on the way out (as a
+        builtin's does): the call stack is left as it is while all goes well."""
+        self.line(f"if {depth} >= _MAXD: _recursion({target}, {self.const(e.pos)})")
         self.line("try:")
         self.level += 1
-        self.line(f"if {depth} >= _MAXD: _recursion({target}, {self.const(e.pos)})")
         inner = self.assign(f"{depth} + 1")
         atoms = self.arguments(e.args, expected, env, inner)
         passed = [atom if a.name is None else f"v_{a.name}={atom}" for a, atom in zip(e.args, atoms)]
         self.line(f"{result} = {target}(_dyn, {inner}{''.join(', ' + a for a in passed)})")
         self.level -= 1
-        self.line("finally:")
-        self.line("    _calls.pop()")
+        self.line("except BaseException as _stopped:")
+        self.line(f"    _add_frame(_stopped, len(_calls), {self.const((e.callee.name, e.pos))})")
+        self.line("    raise")
 
     def inlines_builtin(self, e: ast.Call, env: dict[str, str]) -> bool:
         """Whether the builtin of this name can run from generated code (the rest: the closures)."""
