@@ -123,6 +123,33 @@ RECORDED = {
          "WARNING: len() parameter could not be converted in file t.scad, line 1",
          "WARNING: undefined operation (undefined + undefined) in file t.scad, line 1",
          "ECHO: undef, undef, undef"]),
+    "calls_written_in_place": (  # h and e run in place in g, f and k; the assertion's TRACE names them
+        'function h(a, b = 2) = assert(a < 5, str("big ", a)) a + b;\n'
+        'function g(a) = h(a) * 2 + h(a, 1);\n'
+        'function f(v) = [for (x = v) g(x)];\n'
+        'echo(f([1, 2, 3]));\necho(f([1, 2, 3]));\necho(f([1, 2, 3]));\n'
+        'function e(a) = echo("in e", a) a;\n'
+        'function k(v) = [for (x = v) e(x) + 1];\n'
+        'echo(k([1, 2]), k([3]), k([4]));\n'
+        'echo(f([1, 7]));\n',
+        ["ECHO: [8, 11, 14]"] * 3
+        + ['ECHO: "in e", 1', 'ECHO: "in e", 2', 'ECHO: "in e", 3', 'ECHO: "in e", 4', "ECHO: [2, 3], [4], [5]",
+           "ERROR: Assertion '(a < 5)' failed: \"big 7\" in file t.scad, line 1",
+           "TRACE: called by 'h' in file t.scad, line 2",
+           "TRACE: called by 'g' in file t.scad, line 3",
+           "TRACE: called by 'f' in file t.scad, line 10",
+           "TRACE: called by 'echo' in file t.scad, line 10"]),
+    "calls_not_written_in_place": (  # defined in another scope than the caller, or defined twice
+        'function h(a, b = 2) = a + b;\n'
+        'module m() {\n    function g(v) = [for (x = v) h(x) * 2];\n    echo(g([1, 2]), g([3]), g([4]));\n}\n'
+        'm();\n'
+        'function h2(a) = a * 10;\n'
+        'module m2() {\n    function h2(a) = a * 100;\n    function g2(v) = [for (x = v) h2(x)];\n'
+        '    echo(g2([1]), g2([2]), g2([3]));\n}\n'
+        'm2();\n'
+        'function g3(v) = [for (x = v) h2(x)];\n'
+        'echo(g3([1]), g3([2]));\n',
+        ["ECHO: [6, 8], [10], [12]", "ECHO: [100], [200], [300]", "ECHO: [10], [20]"]),
     "assertion_message_a_local": (
         'function chk(x) = let(m = str("bad ", x)) assert(x < 3, m) x;\n'
         'echo(chk(1), chk(2));\n'
@@ -209,6 +236,37 @@ def test_which_bodies_are_generated(monkeypatch: pytest.MonkeyPatch) -> None:
     for call in ("p(b = echo(1) x, echo(2) x)", "p(echo(1) x, a = echo(2) x)"):
         assert _definition_generated(f"function p(a, b) = [a, b];\nfunction f(x) = {call};\necho(f(3));", "f",
                                      monkeypatch)
+
+
+def _written_in_place(source: str, monkeypatch: pytest.MonkeyPatch) -> set[tuple[str, str]]:
+    """The (caller, callee) pairs whose callee's body was written in place when `source` ran."""
+    pairs: set[tuple[str, str]] = set()
+    original = codegen._Writer.inline
+
+    def spy(self: codegen._Writer, e, env, depth, definition, result) -> None:  # type: ignore[no-untyped-def]
+        pairs.add((self.definition.name if self.definition else "", definition.name))
+        original(self, e, env, depth, definition, result)
+
+    with monkeypatch.context() as m:
+        m.delenv("SOLIDGEN_NO_CODEGEN", raising=False)
+        m.setattr(codegen, "GENERATE_AFTER", 1)
+        m.setattr(codegen._Writer, "inline", spy)
+        outcome(source)
+    return pairs
+
+
+def test_which_calls_are_written_in_place(monkeypatch: pytest.MonkeyPatch) -> None:
+    source = ("function nan(x) = x != x;\nfunction fin(x) = is_num(x) && !nan(0 * x);\n"
+              "function vec(v) = [for (x = v) if (!fin(x)) 0] == [];\n"
+              "function fact(n) = n <= 1 ? 1 : n * fact(n - 1);\nfunction twice(n) = fact(n) * 2;\n"
+              "function sum(v) = [for (x = v) x];\nfunction use_sum(v) = sum(v);\n"
+              "E = 1;\nfunction near(a, eps = E) = a < eps;\nfunction use_near(a) = near(a);\n"
+              "echo(vec([1, 2]), twice(3), use_sum([1]), use_near(0));\n")
+    pairs = _written_in_place(source, monkeypatch)
+    assert ("vec", "fin") in pairs and ("vec", "nan") in pairs  # one inside another
+    assert ("twice", "fact") in pairs and ("fact", "fact") not in pairs  # not into itself
+    assert ("use_sum", "sum") not in pairs  # a loop
+    assert ("use_near", "near") not in pairs  # a default that reads a variable
 
 
 # ---------------------------------------------------------------- random bodies, both ways

@@ -73,6 +73,12 @@ MAX_SOURCE_LINES = 4000  # a bigger body stays with the closures (compile() time
 _FALLBACK: Any = object()  # a call site's target: the closure of the call
 _BUILTIN: Any = object()  # a call site's target: the builtin, generated inline
 _SHORT = 16  # loops over [0:n-1] up to this long use one tuple of the values
+INLINE_NODES = 48  # the most ast nodes of a function body written in place of its calls
+INLINE_DEPTH = 3  # the most bodies written in place one inside another
+INLINE_BUDGET = 240  # the most ast nodes written in place in one generated function, all told
+_INLINE_KINDS = frozenset((ast.Number, ast.String, ast.Bool, ast.Undef, ast.Var, ast.BinaryOp, ast.UnaryOp,
+                           ast.Ternary, ast.Index, ast.Member, ast.Vector, ast.Range, ast.Call, ast.Argument,
+                           ast.Let, ast.Assert, ast.Echo))
 _FAST = frozenset(("+", "-", "*", "<", "<=", ">", ">="))
 _COMPARISONS = frozenset(("<", "<=", ">", ">="))
 _COMPREHENSIONS = (ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC)
@@ -147,7 +153,7 @@ class Generator:
         # id(function definition or expression) -> (it, its factory or None)
         self.templates: dict[int, tuple[Any, Callable | None]] = {}
         self.counts: dict[int, tuple[ast.FunctionDef, int]] = {}  # id(def) -> (def, calls so far)
-        self.kinds: dict[int, frozenset[type]] = {}  # id(def) -> node_kinds(its body), until it is generated
+        self.censuses: dict[int, tuple[ast.FunctionDef, frozenset[type], int]] = {}  # id(def) -> (def, census(body))
         self.globals: dict[str, Any] | None = None  # made on first use: the evaluator is still being set up
 
     def instance(self, fn: UserFunction) -> Callable | None:
@@ -161,14 +167,20 @@ class Generator:
         if entry is None:
             count = self.counts.get(key, (definition, 0))[1] + 1
             # a body with a loop is generated on its first call: that call may be the long one
-            kinds = self.kinds.setdefault(key, node_kinds(definition.body)) if count == 1 else self.kinds[key]
-            if count < GENERATE_AFTER and not (count == 1 and not _LOOPS.isdisjoint(kinds)):
+            if count < GENERATE_AFTER and not (count == 1 and not _LOOPS.isdisjoint(self.census(definition)[0])):
                 self.counts[key] = (definition, count)
                 return None
-            entry = self.templates[key] = (definition, self._template(definition, kinds=self.kinds.pop(key)))
+            entry = self.templates[key] = (definition, self._template(definition))
         factory = entry[1]
         fn.generated = None if factory is None else factory(fn.scope)
         return fn.generated
+
+    def census(self, definition: ast.FunctionDef) -> tuple[frozenset[type], int]:
+        """census() of `definition`'s body, taken once."""
+        entry = self.censuses.get(id(definition))
+        if entry is None:
+            entry = self.censuses[id(definition)] = (definition, *census(definition.body))
+        return entry[1], entry[2]
 
     def expression(self, e: Any) -> Callable[[Scope], Any] | None:
         """Generated code of expression `e` as a closure of the scope it is evaluated in, or None."""
@@ -180,12 +192,11 @@ class Generator:
             return None
         return lambda scope: factory(scope)(scope, ev.depth)
 
-    def _template(self, definition: ast.FunctionDef | None, expression: Any = None,
-                  kinds: frozenset[type] | None = None) -> Callable | None:
+    def _template(self, definition: ast.FunctionDef | None, expression: Any = None) -> Callable | None:
         """The factory (definition scope -> generated function) of `definition` (or of `expression`,
         see _Writer), or None."""
         try:
-            writer = _Writer(self.compiler, definition, expression, kinds)
+            writer = _Writer(self.compiler, definition, expression)
             source = writer.source()
             if source.count("\n") > MAX_SOURCE_LINES:
                 return None
@@ -315,10 +326,21 @@ class Generator:
             targets[k] = target
             return target
 
-        def recursion(target: Callable, pos: ast.Pos) -> None:  # pos: the call's, as OpenSCAD names it
-            definition = target.definition
+        def recursion(definition: ast.FunctionDef, pos: ast.Pos) -> None:  # pos: the call's, as OpenSCAD names it
             ev.depth = 0
             raise ev.recursion_error(definition.name, pos, call_on_stack=False)
+
+        def inlinable(targets: list, k: int, name: str, definition: ast.FunctionDef, parent: Scope) -> bool:
+            """Whether call site `k` may run `definition`'s body in place (see _Writer.inline): `name`
+            resolves from `parent` to the function of that definition, defined in `parent` itself,
+            so the body reads the variables and calls the functions the call would; kept in `targets`."""
+            s: Scope | None = parent.home or parent
+            fn = None
+            while s is not None and fn is None:
+                fn = s.functions.get(name)
+                s = s.parent
+            targets[k] = fn is not None and fn.definition is definition and fn.scope is parent
+            return targets[k]
 
         def tail_defaults(args: tuple, left_out: tuple, parent: Scope, variables: dict, dyn: Scope,
                           depth: int) -> dict:
@@ -337,7 +359,8 @@ class Generator:
         bound = LazyArgs.bound
         return {
             "_fb": run_in, "_fbe": emit_in, "_dflt": default_in, "_echo": echo_in, "_bin": binary, "_neg": minus,
-            "_each": each, "_span": span, "_hidden": hidden, "_resolve": resolve, "_recursion": recursion,
+            "_each": each, "_span": span, "_hidden": hidden, "_resolve": resolve, "_inl": inlinable,
+            "_recursion": recursion,
             "_tail_limit": tail_limit, "_TD": ev._tail_defaults, "_tdf": tail_defaults,
             "_truth": ops.is_true, "_fmod": ops.fmod, "_eq": ops.equals, "_index": index_value,
             "_member": member_value,
@@ -353,9 +376,11 @@ _NODES: set[type] = set()  # the ast node classes among them
 _LOOPS = frozenset((ast.LcFor, ast.LcForC))
 
 
-def node_kinds(e: Any) -> frozenset[type]:
-    """The ast node classes occurring anywhere in `e` (a walk without recursion)."""
+def census(e: Any) -> tuple[frozenset[type], int]:
+    """The ast node classes occurring anywhere in `e`, and how many nodes it has (a walk without
+    recursion)."""
     found: set[type] = set()
+    nodes = 0
     pending = [e]
     while pending:
         e = pending.pop()
@@ -371,8 +396,9 @@ def node_kinds(e: Any) -> frozenset[type]:
                 _NODES.add(kind)
         if kind in _NODES:
             found.add(kind)
+            nodes += 1
             pending.extend([getattr(e, name) for name in parts])
-    return frozenset(found)
+    return frozenset(found), nodes
 
 
 def _plain_default(e: Any) -> bool:
@@ -390,8 +416,7 @@ class _Writer:
     """Writes the Python source of one function definition (see the module docstring), or of one
     expression (`definition` None): a function of the scope it is evaluated in and the depth."""
 
-    def __init__(self, compiler: Compiler, definition: ast.FunctionDef | None, expression: Any = None,
-                 kinds: frozenset[type] | None = None) -> None:
+    def __init__(self, compiler: Compiler, definition: ast.FunctionDef | None, expression: Any = None) -> None:
         self.compiler = compiler
         self.definition = definition
         self.body = expression if definition is None else definition.body
@@ -405,10 +430,13 @@ class _Writer:
         self.hoist_at = 0  # where in self.lines the outermost open loop begins
         self.hoist_level = 0  # the indentation there
         self.bools: set[str] = {"True", "False"}  # atoms known to be bools (literals, !, ==, !=, && and ||)
+        self.inlining: list[ast.FunctionDef] = []  # the definitions being written in place (see inline)
+        self.budget = INLINE_BUDGET  # ast nodes that may still be written in place
         names = () if definition is None else compiler.parameters(definition.params).names
         if len(set(names)) != len(names) or any(name.startswith("$") for name in names):
             raise Unsupported("duplicate or $ parameters")
-        if ast.FunctionLiteral in (node_kinds(self.body) if kinds is None else kinds):
+        kinds = census(self.body)[0] if definition is None else compiler.generator.census(definition)[0]
+        if ast.FunctionLiteral in kinds:
             raise Unsupported("function literal")
         # Python parameters named after OpenSCAD's: a call with named arguments passes them by keyword
         self.params = [f"v_{name}" for name in names]
@@ -893,11 +921,33 @@ class _Writer:
                 # replaces that argument, which is never evaluated
                 return self.fallback(e, env, depth)
             expected = params[:count]
+        result = self.temp()
+        inlined = None if builtin or named else self.inline_candidate(name, count)
+        if inlined is None:
+            self.by_name(e, env, depth, result, builtin, expected)
+            return result
+        self.line(f"if {self.inline_guard(name, inlined)}:")
+        self.level += 1
+        self.inline(e, env, depth, inlined, result)
+        self.level -= 1
+        self.line("else:")  # seldom: the closures call it
+        self.level += 1
+        self.line(f"{result} = {self.fallback(e, env, depth)}")
+        self.level -= 1
+        return result
+
+    def by_name(self, e: ast.Call, env: dict[str, str], depth: str, result: str, builtin: bool,
+                expected: tuple[str, ...] | None) -> None:
+        """Code setting `result` to call `e`'s value: what its name resolves to, once per call site
+        and definition scope (see call)."""
+        name = e.callee.name
+        named = tuple(a.name for a in e.args if a.name is not None)
+        count = len(e.args) - len(named)
         k = self.sites
         self.sites += 1
         quiet = all(self.pure(a.value, env) for a in e.args)  # defaults may be evaluated after these
         site = self.const((name, count, builtin, named, expected, quiet))
-        result, target = self.temp(), self.temp("_g")
+        target = self.temp("_g")
         resolution = [f"{target} = _T[{k}]", f"if {target} is None: {target} = _resolve(_T, {k}, {site}, _parent)"]
         closures = f"{target} is _FALLBACK or ({name!r} in _VN and _hidden(_parent, {name!r}))"
         if builtin and self.loops:
@@ -926,7 +976,65 @@ class _Writer:
         else:
             self.direct(e, env, depth, target, result, expected or ())
         self.level -= 1
-        return result
+
+    def inline_candidate(self, name: str, count: int) -> ast.FunctionDef | None:
+        """The definition whose body a positional call of `name` with `count` arguments may run in
+        place, or None: the one definition of that name so far, small (INLINE_NODES, and within
+        what INLINE_BUDGET leaves), without comprehension loops or function literals, its
+        parameters' defaults literals, and neither the function being written nor one being
+        written in place already (no recursion)."""
+        definitions = self.compiler.ev.function_defs.get(name, {})
+        if len(definitions) != 1 or len(self.inlining) >= INLINE_DEPTH:
+            return None
+        definition = next(iter(definitions.values()))
+        if definition is self.definition or definition in self.inlining:
+            return None
+        kinds, size = self.compiler.generator.census(definition)
+        if size > min(INLINE_NODES, self.budget) or not kinds <= _INLINE_KINDS:
+            return None
+        names = self.compiler.parameters(definition.params).names
+        defaults = [p[1] if isinstance(p, tuple) else p.default for p in definition.params]
+        if count > len(names) or len(set(names)) != len(names) or any(n.startswith("$") for n in names) \
+                or not all(d is None or (silent(d) and type(d) is not ast.FunctionLiteral) for d in defaults):
+            return None
+        return definition
+
+    def inline_guard(self, name: str, definition: ast.FunctionDef) -> str:
+        """An atom: whether the call of `name` runs `definition` in place here (see inlinable; a
+        variable holding a function may hide the name). Read once before a loop (as a builtin's
+        resolution is: neither can change while the function runs)."""
+        k = self.sites
+        self.sites += 1
+        found, flag = self.temp("_g"), self.temp("_h")
+        write = self.hoisted if self.loops else self.line
+        write(f"{found} = _T[{k}]")
+        write(f"if {found} is None: {found} = _inl(_T, {k}, {name!r}, {self.const(definition)}, _parent)")
+        write(f"{flag} = {found} and not ({name!r} in _VN and _hidden(_parent, {name!r}))")
+        return flag
+
+    def inline(self, e: ast.Call, env: dict[str, str], depth: str, definition: ast.FunctionDef,
+               result: str) -> None:
+        """`definition`'s body written in place of call `e`, setting `result`: its parameters the
+        arguments' atoms (literal defaults for those left out), one level deeper, as the call of
+        a generated function would run it (see direct), without the call."""
+        names = self.compiler.parameters(definition.params).names
+        self.line(f"if {depth} >= _MAXD: _recursion({self.const(definition)}, {self.const(e.pos)})")
+        self.line("try:")
+        self.level += 1
+        inner = self.assign(f"{depth} + 1")
+        atoms = self.arguments(e.args, names[:len(e.args)], env, inner)
+        for p in definition.params[len(atoms):]:
+            default = p[1] if isinstance(p, tuple) else p.default
+            atoms.append("_UNDEF" if default is None else self.expr(default, {}, inner))
+        self.inlining.append(definition)
+        self.budget -= self.compiler.generator.census(definition)[1]
+        value = self.expr(definition.body, dict(zip(names, atoms)), inner)
+        self.inlining.pop()
+        self.line(f"{result} = {value}")
+        self.level -= 1
+        self.line("except BaseException as _stopped:")
+        self.line(f"    _add_frame(_stopped, len(_calls), {self.const((e.callee.name, e.pos))})")
+        self.line("    raise")
 
     def arguments(self, args: tuple[ast.Argument, ...], positional: tuple[str, ...], env: dict[str, str],
                   depth: str) -> list[str]:
@@ -947,7 +1055,7 @@ class _Writer:
         """The call of a generated function, one level deeper before its arguments are evaluated (as
         the closures' call_user does). Its frame joins the TRACE of an error on the way out (as a
         builtin's does): the call stack is left as it is while all goes well."""
-        self.line(f"if {depth} >= _MAXD: _recursion({target}, {self.const(e.pos)})")
+        self.line(f"if {depth} >= _MAXD: _recursion({target}.definition, {self.const(e.pos)})")
         self.line("try:")
         self.level += 1
         inner = self.assign(f"{depth} + 1")
