@@ -28,6 +28,12 @@ instead, in which
   or echo, they are evaluated in OpenSCAD's order (argument_order); the recursion depth
   travels as an argument; a call's frame joins an error's TRACE lines as the error
   leaves it (the closures' call stack `ev.calls` stays as it is);
+- a positional call of a small function without loops (BOSL2's is_finite, is_nan,
+  default: most of the calls its code makes) runs that function's body written in
+  place, its parameters the arguments' atoms; a guard read once per call site and
+  definition scope checks that the name resolves there to that definition, defined
+  in the same scope (so the body reads the same variables and calls the same
+  functions); where it does not, the closures make the call;
 - a call in tail position of the function's own name loops (OpenSCAD's tail call
   elimination by name);
 - inside a comprehension loop, what a builtin's name resolves to and the reads of the
@@ -72,7 +78,7 @@ GENERATE_AFTER = 3  # calls of one function definition before its Python code is
 MAX_SOURCE_LINES = 4000  # a bigger body stays with the closures (compile() time)
 _FALLBACK: Any = object()  # a call site's target: the closure of the call
 _BUILTIN: Any = object()  # a call site's target: the builtin, generated inline
-_SHORT = 16  # loops over [0:n-1] up to this long use one tuple of the values
+_COUNTED = 4096  # loops over [a:b] within [0:_COUNTED-1] go through a slice of one tuple of those numbers
 INLINE_NODES = 48  # the most ast nodes of a function body written in place of its calls
 INLINE_DEPTH = 3  # the most bodies written in place one inside another
 INLINE_BUDGET = 240  # the most ast nodes written in place in one generated function, all told
@@ -269,8 +275,7 @@ class Generator:
             spread(ev, out, inner, pos)
 
         iterate = ev.iterate
-        # short[s][e]: the values of [s:e] for 0 <= s <= e < _SHORT, made once
-        short = [[tuple(map(float, range(s, e + 1))) for e in range(_SHORT)] for s in range(_SHORT)]
+        counted = tuple(map(float, range(_COUNTED)))  # [s:e] for 0 <= s <= e < _COUNTED: a slice of it
 
         def span(make: Callable, start: Any, end: Any, pos: ast.Pos) -> Any:
             """What a loop over `[start:end]` (or `[start:1:end]`) goes through: for whole numbers
@@ -278,11 +283,11 @@ class Generator:
             warn nor swap them)."""
             if type(start) is float and type(end) is float and start <= end and start.is_integer() \
                     and end.is_integer() and -2.0**31 < start and end < 2.0**31 and end - start < MAX_RANGE:
-                if 0.0 <= start and end < _SHORT and math.copysign(1.0, start) == 1.0:
-                    return short[int(start)][int(end)]  # BOSL2's [0:1:len(p)-1] and [1:len(p)-1]
-                values = list(map(float, range(int(start), int(end) + 1)))
-                values[0] = start  # the first is begin itself (-0 stays -0)
-                return values
+                if math.copysign(1.0, start) == 1.0 or start != 0.0:
+                    if 0.0 <= start and end < _COUNTED:
+                        return counted[int(start):int(end) + 1]  # BOSL2's [0:1:len(p)-1] and [1:len(p)-1]
+                    return map(float, range(int(start), int(end) + 1))  # made as the loop goes
+                return (start, *map(float, range(1, int(end) + 1)))  # from -0 (the first is begin itself)
             return iterate(make(start, 1.0, end), pos)
 
         def hidden(parent: Scope, name: str) -> bool:
