@@ -71,9 +71,21 @@ def equals(a: Value, b: Value) -> bool:
     if kind is type(b) and (kind is float or kind is str):  # the common cases first
         return a == b
     if kind is tuple and type(b) is tuple:
-        if len(a) != len(b):
+        n = len(a)
+        if n != len(b):
             return False
-        if len(a) <= 4:  # points and small vectors: a loop costs less than map's setting up
+        if n == 2:  # 2D and 3D points of numbers, written out
+            x, y = a
+            p, q = b
+            if type(x) is float and type(y) is float and type(p) is float and type(q) is float:
+                return x == p and y == q
+        elif n == 3:
+            x, y, z = a
+            p, q, r = b
+            if type(x) is float and type(y) is float and type(z) is float and type(p) is float \
+                    and type(q) is float and type(r) is float:
+                return x == p and y == q and z == r
+        if n <= 4:  # other small vectors: a loop costs less than map's setting up
             for x, y in zip(a, b):
                 if type(x) is float and type(y) is float:
                     if x != y:
