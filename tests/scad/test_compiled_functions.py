@@ -139,7 +139,8 @@ def test_matrix_products_equal_the_element_by_element_rules(n: int, m: int, data
     v = tuple(data.draw(_floats) for _ in range(m))
     w = tuple(data.draw(_floats) for _ in range(n))
     k = data.draw(_floats)
-    for left, right in [(a, v), (w, a), (a, b), (v, v), (k, a), (a, k), (v, k)]:
+    ragged = (w, *a)  # rows n and m wide
+    for left, right in [(a, v), (w, a), (a, b), (v, v), (k, a), (a, k), (v, k), (k, ragged), (ragged, k)]:
         assert ops.APPLY["*"](left, right) == ops._mul(left, right)
     assert ops.APPLY["+"](v, v) == ops._add_sub("+", v, v)
     assert ops.APPLY["-"](w, w[::-1]) == ops._add_sub("-", w, w[::-1])

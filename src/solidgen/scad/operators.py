@@ -426,6 +426,16 @@ def _rows_of_floats(m: tuple) -> bool:
     return _TUPLES.issuperset(map(type, m)) and _FLOATS.issuperset(map(type, chain.from_iterable(m)))
 
 
+def _scaled_rows(m: tuple, k: float) -> tuple:
+    """Each row of float rows `m` times `k`; rows of points (all 2 or all 3 wide) written out."""
+    widths = set(map(len, m))
+    if widths == {2}:
+        return tuple([(x * k, y * k) for x, y in m])
+    if widths == {3}:
+        return tuple([(x * k, y * k, z * k) for x, y, z in m])
+    return tuple([tuple([x * k for x in row]) for row in m])
+
+
 def _matrix_product(a: tuple, b: tuple) -> tuple:
     """a * b for matrices of floats that fit: each entry the row·column dot. Tall `a` (BOSL2's point
     lists times a transform) goes column by column, one pass over its rows per column."""
@@ -454,7 +464,7 @@ def _mul_fast(a: Value, b: Value) -> object:
             if _floats(a):
                 return tuple([x * b for x in a])
             if _rows_of_floats(a):  # matrix * number, rows of any length
-                return tuple([tuple([x * b for x in row]) for row in a])
+                return _scaled_rows(a, b)
         elif tb is tuple and a and b:
             fa, fb = a[0], b[0]
             if type(fa) is float:
@@ -472,8 +482,8 @@ def _mul_fast(a: Value, b: Value) -> object:
     elif ta is float and tb is tuple:
         if _floats(b):
             return tuple([a * x for x in b])
-        if _rows_of_floats(b):  # number * matrix
-            return tuple([tuple([a * x for x in row]) for row in b])
+        if _rows_of_floats(b):  # number * matrix (x*y is y*x, exactly)
+            return _scaled_rows(b, a)
     return _mul(a, b)
 
 
