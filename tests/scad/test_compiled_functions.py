@@ -140,7 +140,10 @@ def test_matrix_products_equal_the_element_by_element_rules(n: int, m: int, data
     w = tuple(data.draw(_floats) for _ in range(n))
     k = data.draw(_floats)
     ragged = (w, *a)  # rows n and m wide
-    for left, right in [(a, v), (w, a), (a, b), (v, v), (k, a), (a, k), (v, k), (k, ragged), (ragged, k)]:
+    tall = (*a, *a, v)  # more rows than columns: a list of points
+    square = tuple(tuple(data.draw(_floats) for _ in range(m)) for _ in range(m))
+    for left, right in [(a, v), (w, a), (a, b), (v, v), (k, a), (a, k), (v, k), (k, ragged), (ragged, k),
+                        (tall, square), (tall, b)]:
         assert ops.APPLY["*"](left, right) == ops._mul(left, right)
     assert ops.APPLY["+"](v, v) == ops._add_sub("+", v, v)
     assert ops.APPLY["-"](w, w[::-1]) == ops._add_sub("-", w, w[::-1])

@@ -441,6 +441,14 @@ def _matrix_product(a: tuple, b: tuple) -> tuple:
     lists times a transform) goes column by column, one pass over its rows per column."""
     columns = list(zip(*b))
     if len(a) > len(columns) > 0:
+        shape = (len(b), len(columns))
+        if shape == (2, 2):  # 2D and 3D points times a linear map, one row at a time written out
+            (p, q), (r, t) = b
+            return tuple([(0.0 + x * p + y * r, 0.0 + x * q + y * t) for x, y in a])
+        if shape == (3, 3):
+            (p, q, r), (s, t, u), (v, w, z) = b
+            return tuple([(0.0 + x * p + y * s + c * v, 0.0 + x * q + y * t + c * w, 0.0 + x * r + y * u + c * z)
+                          for x, y, c in a])
         return tuple(zip(*[_dots(a, column) for column in columns]))
     return tuple([tuple(_dots(columns, row)) for row in a])
 
