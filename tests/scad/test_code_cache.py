@@ -63,7 +63,8 @@ def entries(cache: Path) -> list[Path]:
 def test_a_second_run_compiles_nothing_and_says_the_same(cache: Path, compiles: list[str]) -> None:
     first = lines()
     assert first == OPENSCAD
-    assert {"<scad function poly>", "<scad function total>", "<scad function f>"} <= set(compiles)
+    # f runs written in place in the comprehension (and total once in f)
+    assert {"<scad expression>", "<scad function poly>", "<scad function total>"} <= set(compiles)
     assert len(entries(cache)) == len(compiles)
     compiles.clear()
     assert lines() == first
