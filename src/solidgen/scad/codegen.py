@@ -160,6 +160,7 @@ class Generator:
         self.templates: dict[int, tuple[Any, Callable | None]] = {}
         self.counts: dict[int, tuple[ast.FunctionDef, int]] = {}  # id(def) -> (def, calls so far)
         self.censuses: dict[int, tuple[ast.FunctionDef, frozenset[type], int]] = {}  # id(def) -> (def, census(body))
+        self.small_censuses: dict[int, tuple[ast.FunctionDef, frozenset[type], int]] = {}  # see small_census
         self.globals: dict[str, Any] | None = None  # made on first use: the evaluator is still being set up
 
     def instance(self, fn: UserFunction) -> Callable | None:
@@ -186,6 +187,14 @@ class Generator:
         entry = self.censuses.get(id(definition))
         if entry is None:
             entry = self.censuses[id(definition)] = (definition, *census(definition.body))
+        return entry[1], entry[2]
+
+    def small_census(self, definition: ast.FunctionDef) -> tuple[frozenset[type], int]:
+        """census() of `definition`'s body up to INLINE_NODES nodes (all a call written in place
+        needs to know), taken once."""
+        entry = self.censuses.get(id(definition)) or self.small_censuses.get(id(definition))
+        if entry is None:
+            entry = self.small_censuses[id(definition)] = (definition, *census(definition.body, INLINE_NODES))
         return entry[1], entry[2]
 
     def expression(self, e: Any) -> Callable[[Scope], Any] | None:
@@ -381,13 +390,13 @@ _NODES: set[type] = set()  # the ast node classes among them
 _LOOPS = frozenset((ast.LcFor, ast.LcForC))
 
 
-def census(e: Any) -> tuple[frozenset[type], int]:
+def census(e: Any, limit: float = math.inf) -> tuple[frozenset[type], int]:
     """The ast node classes occurring anywhere in `e`, and how many nodes it has (a walk without
-    recursion)."""
+    recursion); past `limit` nodes, those seen so far and limit + 1."""
     found: set[type] = set()
     nodes = 0
     pending = [e]
-    while pending:
+    while pending and nodes <= limit:
         e = pending.pop()
         kind = type(e)
         if kind is tuple:
@@ -994,7 +1003,7 @@ class _Writer:
         definition = next(iter(definitions.values()))
         if definition is self.definition or definition in self.inlining:
             return None
-        kinds, size = self.compiler.generator.census(definition)
+        kinds, size = self.compiler.generator.small_census(definition)
         if size > min(INLINE_NODES, self.budget) or not kinds <= _INLINE_KINDS:
             return None
         names = self.compiler.parameters(definition.params).names
@@ -1032,7 +1041,7 @@ class _Writer:
             default = p[1] if isinstance(p, tuple) else p.default
             atoms.append("_UNDEF" if default is None else self.expr(default, {}, inner))
         self.inlining.append(definition)
-        self.budget -= self.compiler.generator.census(definition)[1]
+        self.budget -= self.compiler.generator.small_census(definition)[1]
         value = self.expr(definition.body, dict(zip(names, atoms)), inner)
         self.inlining.pop()
         self.line(f"{result} = {value}")
