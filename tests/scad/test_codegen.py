@@ -8,14 +8,18 @@ want the same echo/warning lines, the same values and the same ERROR and TRACE l
 
 from __future__ import annotations
 
+import math
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from solidgen.scad import codegen
+from solidgen.scad import ast, codegen
 from solidgen.scad.context import MISSING, UserFunction
 from solidgen.scad.evaluator import evaluate_source
+from solidgen.scad.functions import TYPE_TESTS
 from solidgen.scad.runtime_errors import ScadRuntimeError
+from solidgen.scad.values import UNDEF, FunctionValue, Range
 
 
 def outcome(source: str) -> list[str]:
@@ -267,6 +271,15 @@ def test_which_calls_are_written_in_place(monkeypatch: pytest.MonkeyPatch) -> No
     assert ("twice", "fact") in pairs and ("fact", "fact") not in pairs  # not into itself
     assert ("use_sum", "sum") not in pairs  # a loop
     assert ("use_near", "near") not in pairs  # a default that reads a variable
+
+
+@pytest.mark.parametrize("name", sorted(codegen._TYPE_TESTS))
+def test_written_type_tests_are_the_builtins(name: str) -> None:
+    values = [0.0, -0.0, 1.5, math.nan, math.inf, True, False, "", "a", (), (1.0,), UNDEF, Range(0.0, 1.0, 2.0),
+              FunctionValue((), ast.Number(1.0), None)]
+    for v in values:
+        written = eval(codegen._TYPE_TESTS[name].format(v="v"), {"_UNDEF": UNDEF, "v": v})  # noqa: S307
+        assert written is TYPE_TESTS[name](v), (name, v)
 
 
 # ---------------------------------------------------------------- random bodies, both ways

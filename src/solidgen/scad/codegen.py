@@ -85,6 +85,10 @@ INLINE_BUDGET = 240  # the most ast nodes written in place in one generated func
 _INLINE_KINDS = frozenset((ast.Number, ast.String, ast.Bool, ast.Undef, ast.Var, ast.BinaryOp, ast.UnaryOp,
                            ast.Ternary, ast.Index, ast.Member, ast.Vector, ast.Range, ast.Call, ast.Argument,
                            ast.Let, ast.Assert, ast.Echo))
+# functions.TYPE_TESTS written as expressions of the tested atom
+_TYPE_TESTS = {"is_undef": "{v} is _UNDEF", "is_bool": "type({v}) is bool",
+               "is_num": "isinstance({v}, float) and {v} == {v}", "is_string": "isinstance({v}, str)",
+               "is_list": "isinstance({v}, tuple)"}
 _FAST = frozenset(("+", "-", "*", "<", "<=", ">", ">="))
 _COMPARISONS = frozenset(("<", "<=", ">", ">="))
 _COMPREHENSIONS = (ast.LcFor, ast.LcIf, ast.LcLet, ast.LcEach, ast.LcForC)
@@ -1105,8 +1109,10 @@ class _Writer:
         invoke = self.const(compiler.builtin_invoker(e, builtin))
         if len(ordered) == 1 and (name in type_tests or name in unary or name == "len"):
             v = self.expr(ordered[0].value, env, depth)
+            if name in _TYPE_TESTS:  # written out: TYPE_TESTS' tests, without the call
+                return self.boolean(_TYPE_TESTS[name].format(v=v))
             if name in type_tests:
-                return self.assign(f"{self.const(type_tests[name])}({v})")
+                return self.boolean(f"{self.const(type_tests[name])}({v})")
             if name in unary:
                 return self.assign(f"_float({self.const(unary[name])}({v})) if type({v}) is float "
                                    f"else {invoke}([{v}])")
