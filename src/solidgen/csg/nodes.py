@@ -13,6 +13,7 @@ from dataclasses import FrozenInstanceError
 from itertools import chain
 from typing import TYPE_CHECKING, Any, ClassVar
 
+from solidgen._digest import blake2b
 from solidgen._fields import dataclass_field
 from solidgen.csg.api_mixin import NodeAPI
 
@@ -22,11 +23,6 @@ if TYPE_CHECKING:
     from solidgen.geom.mesh import Mesh
     from solidgen.geom.shape import Shape
     from solidgen.geom.solid import Solid
-
-try:  # hashlib.blake2b itself, without hashlib loading OpenSSL (~5 ms of a preview)
-    from _blake2 import blake2b
-except ImportError:  # a Python without CPython's private module
-    from hashlib import blake2b
 
 Vec = tuple[float, ...]
 

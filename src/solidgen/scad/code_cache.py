@@ -23,7 +23,8 @@ import os
 from pathlib import Path
 from types import CodeType
 
-from solidgen.scad.loader import blake2b, cache_dir
+from solidgen._digest import blake2b
+from solidgen.scad.loader import cache_dir
 
 _MAGIC = b"solidgen-code\n"
 _DIGEST = 16
@@ -43,7 +44,7 @@ def compiled(source: str, filename: str) -> CodeType:
     import importlib.util
 
     name = blake2b(b"\0".join((importlib.util.MAGIC_NUMBER, filename.encode("utf-8", "surrogatepass"),
-                                       source.encode("utf-8", "surrogatepass"))), digest_size=_DIGEST).hexdigest()
+                               source.encode("utf-8", "surrogatepass"))), digest_size=_DIGEST).hexdigest()
     entry = folder / f"{name}.code"
     code = _read(entry)
     if code is None:

@@ -26,14 +26,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
 
+from solidgen._digest import blake2b
 from solidgen.scad import ast
 from solidgen.scad.parser import parse
 from solidgen.scad.utf8 import decode
-
-try:  # hashlib.blake2b itself, without hashlib starting OpenSSL's hashes too (4 ms of a process)
-    from _blake2 import blake2b
-except ImportError:  # a Python without CPython's private module
-    from hashlib import blake2b
 
 BUILTIN_LIBRARY = Path("/usr/share/openscad/libraries")
 
@@ -136,7 +132,7 @@ def parse_file(path: Path) -> ast.File:
                       str(stat.st_mtime_ns), blake2b(data, digest_size=16).hexdigest())
                      ).encode("utf-8", "surrogateescape")
     entry = folder / (blake2b(os.fsencode(os.path.abspath(path)) + b"\0" + os.fsencode(str(path)),
-                                      digest_size=16).hexdigest() + ".ast")
+                              digest_size=16).hexdigest() + ".ast")
     cached = _read_entry(entry, key, (data, str(path)))
     if cached is not None:
         return cached
