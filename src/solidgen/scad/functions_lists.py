@@ -8,14 +8,13 @@ from typing import TYPE_CHECKING
 
 from solidgen.scad import utf8
 from solidgen.scad.format import echo_repr, str_text
-from solidgen.scad.operators import binary, dot, equals, is_true
+from solidgen.scad.operators import all_floats, binary, dot, equals, is_true
 from solidgen.scad.values import UNDEF, Range, Value
 
 if TYPE_CHECKING:
     from solidgen.scad.functions import Call
 
 
-_FLOATS = frozenset((float,))
 
 
 def _is_num(v: Value) -> bool:
@@ -41,7 +40,6 @@ def _range_values(r: Range) -> list[float]:
 def _extreme(name: str, better: Callable[[Value, Value], bool]) -> Callable[[Call], Value]:
     # a vector of numbers only: Python's min/max, which keep the first best by float's own < and >
     of_floats = min if name == "min" else max
-    floats = frozenset((float,))
 
     def builtin(call: Call) -> Value:
         args = call.all_args()
@@ -50,7 +48,7 @@ def _extreme(name: str, better: Callable[[Value, Value], bool]) -> Callable[[Cal
             return UNDEF
         first = args[0]
         if len(args) == 1 and isinstance(first, tuple) and first:
-            if floats.issuperset(map(type, first)):
+            if all_floats(first):
                 return of_floats(first)
             best = first[0]
             for v in first[1:]:
@@ -82,7 +80,7 @@ def norm(call: Call) -> Value:
     v = args[0]
     if not isinstance(v, tuple):
         return UNDEF
-    if _FLOATS.issuperset(map(type, v)):  # the loop's sum, in its order, without a call an element
+    if all_floats(v):  # the loop's sum, in its order, without a call an element
         return math.sqrt(dot(v, v))
     total = 0.0
     for x in v:
@@ -108,7 +106,7 @@ def cross(call: Call) -> Value:
         return UNDEF
     both = a + b
     # a problem only where some element is not a finite number: then element by element, as OpenSCAD checks
-    if not (_FLOATS.issuperset(map(type, both)) and all(map(math.isfinite, both))):
+    if not (all_floats(both) and all(map(math.isfinite, both))):
         for x, y in zip(a, b):
             problem = ("" if not (_is_num(x) and _is_num(y)) else " (NaN)" if math.isnan(x) or math.isnan(y)
                        else " (INF)" if math.isinf(x) or math.isinf(y) else None)

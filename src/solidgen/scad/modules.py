@@ -19,6 +19,7 @@ from solidgen.errors import InvalidArgument, SolidgenError
 from solidgen.scad.context import Scope
 from solidgen.scad.extensions import EXTENSION_MODULES, lazy_module
 from solidgen.scad.format import str_text
+from solidgen.scad.operators import all_floats
 from solidgen.scad.values import UNDEF, Value, c_int
 
 
@@ -132,12 +133,9 @@ def num(value: Value) -> float | None:
 
 def vec(value: Value, n: int) -> tuple[float, ...] | None:
     """A vector of exactly n numbers, or None."""
-    if type(value) is tuple and len(value) == n and _FLOATS.issuperset(map(type, value)):
+    if type(value) is tuple and len(value) == n and all_floats(value):
         return value
     return None
-
-
-_FLOATS = frozenset((float,))
 
 
 def _positive(x: float) -> bool:

@@ -93,7 +93,7 @@ def equals(a: Value, b: Value) -> bool:
                 elif not equals(x, y):
                     return False
             return True
-        if _FLOATS.issuperset(map(type, a)) and _FLOATS.issuperset(map(type, b)):
+        if all_floats(a) and all_floats(b):
             return all(map(operator.eq, a, b))  # float ==, pair by pair: nan is not nan, even the same object
         return all(map(equals, a, b))
     if isinstance(a, bool) or isinstance(b, bool):
@@ -153,14 +153,14 @@ def _add_sub(op: str, a: Value, b: Value) -> object:
     if _num(a) and _num(b):
         return a + b if op == "+" else a - b  # type: ignore[operator]
     if isinstance(a, tuple) and isinstance(b, tuple):
-        if _FLOATS.issuperset(map(type, a)) and _FLOATS.issuperset(map(type, b)):
+        if all_floats(a) and all_floats(b):
             return tuple(map(operator.add if op == "+" else operator.sub, a, b))
         return tuple(_clean(_add_sub(op, x, y)) for x, y in zip(a, b))
     return _undefined(a, op, b)
 
 
 def _times_vector(vec: tuple, n: Value, vec_first: bool) -> tuple:
-    if type(n) is float and _FLOATS.issuperset(map(type, vec)):
+    if type(n) is float and all_floats(vec):
         return tuple([x * n for x in vec]) if vec_first else tuple([n * x for x in vec])
     return tuple(_clean(_mul(x, n) if vec_first else _mul(n, x)) for x in vec)
 
@@ -358,7 +358,7 @@ def _apply(op: str, a: Value, b: Value) -> object:
 
 # ------------------------------------------------------------------ fast paths
 # Numeric vectors and matrices are tuples of floats; the operators below check that in C
-# (`_FLOATS.issuperset(map(type, v))`) and compute with map/sum, falling back to the
+# (`all_floats`, `_matrix`) and compute with map/sum, falling back to the
 # element-by-element rules above (and their exact messages) for anything else.
 
 if sys.version_info < (3, 12):
@@ -411,7 +411,8 @@ def _dots(rows: Iterable[tuple], v: tuple) -> list[float]:
     return _dots_any(rows, v)
 
 
-def _floats(v: tuple) -> bool:
+def all_floats(v: Iterable) -> bool:
+    """Whether every element of `v` is a number (float), in one C-level pass."""
     return _FLOATS.issuperset(map(type, v))
 
 
@@ -454,13 +455,13 @@ def _matrix_product(a: tuple, b: tuple) -> tuple:
 
 
 def _add(a: Value, b: Value) -> object:
-    if type(a) is tuple and type(b) is tuple and _floats(a) and _floats(b):
+    if type(a) is tuple and type(b) is tuple and all_floats(a) and all_floats(b):
         return tuple(map(operator.add, a, b))
     return _add_sub("+", a, b)
 
 
 def _sub(a: Value, b: Value) -> object:
-    if type(a) is tuple and type(b) is tuple and _floats(a) and _floats(b):
+    if type(a) is tuple and type(b) is tuple and all_floats(a) and all_floats(b):
         return tuple(map(operator.sub, a, b))
     return _add_sub("-", a, b)
 
@@ -469,7 +470,7 @@ def _mul_fast(a: Value, b: Value) -> object:
     ta, tb = type(a), type(b)
     if ta is tuple:
         if tb is float:
-            if _floats(a):
+            if all_floats(a):
                 return tuple([x * b for x in a])
             if _rows_of_floats(a):  # matrix * number, rows of any length
                 return _scaled_rows(a, b)
@@ -477,18 +478,18 @@ def _mul_fast(a: Value, b: Value) -> object:
             fa, fb = a[0], b[0]
             if type(fa) is float:
                 if type(fb) is float:  # vector . vector
-                    if len(a) == len(b) and _floats(a) and _floats(b):
+                    if len(a) == len(b) and all_floats(a) and all_floats(b):
                         return dot(a, b)
-                elif type(fb) is tuple and len(a) == len(b) and _floats(a) and _matrix(b, len(fb)):
+                elif type(fb) is tuple and len(a) == len(b) and all_floats(a) and _matrix(b, len(fb)):
                     return tuple(_dots(zip(*b), a))  # vector * matrix (x*y is y*x, exactly)
             elif type(fa) is tuple:
                 if type(fb) is float:  # matrix * vector
-                    if len(fa) == len(b) and _floats(b) and _matrix(a, len(b)):
+                    if len(fa) == len(b) and all_floats(b) and _matrix(a, len(b)):
                         return tuple(_dots(a, b))
                 elif type(fb) is tuple and len(fa) == len(b) and _matrix(b, len(fb)) and _matrix(a, len(b)):
                     return _matrix_product(a, b)
     elif ta is float and tb is tuple:
-        if _floats(b):
+        if all_floats(b):
             return tuple([a * x for x in b])
         if _rows_of_floats(b):  # number * matrix (x*y is y*x, exactly)
             return _scaled_rows(b, a)
@@ -499,7 +500,7 @@ def _div_fast(a: Value, b: Value) -> object:
     if type(b) is float and b != 0.0:
         if type(a) is float:
             return a / b
-        if type(a) is tuple and _floats(a):
+        if type(a) is tuple and all_floats(a):
             return tuple([x / b for x in a])
     return _div(a, b)
 
@@ -530,7 +531,7 @@ def negate(a: Value) -> object:
     """`-a`: the value, or an `Undefined` with OpenSCAD's reason."""
     if type(a) is float:
         return -a
-    if type(a) is tuple and _floats(a):
+    if type(a) is tuple and all_floats(a):
         return tuple([-x for x in a])
     return _negate(a)
 
