@@ -8,10 +8,10 @@ vector it is an undef element and silent, as OpenSCAD does.
 from __future__ import annotations
 
 import math
+import operator
 import sys
 from collections.abc import Callable, Iterable
 from itertools import chain
-import operator
 from operator import mul as _times
 
 from solidgen.scad import utf8
@@ -393,6 +393,10 @@ def dot(a: tuple, b: tuple) -> float:
         x, y = a
         p, q = b
         return 0.0 + x * p + y * q
+    if width == 4:
+        x, y, z, w = a
+        p, q, r, t = b
+        return 0.0 + x * p + y * q + z * r + w * t
     return _dot_any(a, b)
 
 
