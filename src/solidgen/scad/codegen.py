@@ -389,8 +389,8 @@ class Generator:
         }
 
 
-_PARTS: dict[type, tuple[str, ...]] = {}  # a class met in a walk -> its slots that may hold nodes
-_NODES: set[type] = set()  # the ast node classes among them
+# a class met in a walk -> its slots that may hold nodes (None: not a node)
+_PARTS: dict[type, tuple[str, ...] | None] = {}
 _LOOPS = frozenset((ast.LcFor, ast.LcForC))
 
 
@@ -406,13 +406,11 @@ def census(e: Any, limit: float = math.inf) -> tuple[frozenset[type], int]:
         if kind is tuple:
             pending.extend(e)
             continue
-        parts = _PARTS.get(kind)
-        if parts is None:
-            node = issubclass(kind, ast._Node)
-            parts = _PARTS[kind] = tuple(name for name in kind.__slots__ if name != "pos") if node else ()
-            if node:
-                _NODES.add(kind)
-        if kind in _NODES:
+        parts = _PARTS.get(kind, MISSING)
+        if parts is MISSING:
+            parts = _PARTS[kind] = tuple(name for name in kind.__slots__ if name != "pos") \
+                if issubclass(kind, ast._Node) else None
+        if parts is not None:
             found.add(kind)
             nodes += 1
             pending.extend([getattr(e, name) for name in parts])
