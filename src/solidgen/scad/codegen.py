@@ -59,7 +59,8 @@ from __future__ import annotations
 import math
 import os
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
 from solidgen.scad import ast
@@ -981,14 +982,9 @@ class _Writer:
         self.line(f"    {result} = _fb({self.const(self.compiler(e))}, _parent, {self.scope_vars(env)}, _dyn, {depth})")
         self.line("else:")
         self.level += 1
-        if builtin:  # an OpenSCAD call frame: what stops inside names it on the way out
-            self.line("try:")
-            self.level += 1
-            self.line(f"{result} = {self.builtin(e, env, depth)}")
-            self.level -= 1
-            self.line("except BaseException as _stopped:")
-            self.line(f"    _add_frame(_stopped, len(_calls), {self.const((name, e.pos))})")
-            self.line("    raise")
+        if builtin:
+            with self.call_frame(e):
+                self.line(f"{result} = {self.builtin(e, env, depth)}")
         else:
             self.direct(e, env, depth, target, result, expected or ())
         self.level -= 1
@@ -1035,22 +1031,17 @@ class _Writer:
         a generated function would run it (see direct), without the call."""
         names = self.compiler.parameters(definition.params).names
         self.line(f"if {depth} >= _MAXD: _recursion({self.const(definition)}, {self.const(e.pos)})")
-        self.line("try:")
-        self.level += 1
-        inner = self.assign(f"{depth} + 1")
-        atoms = self.arguments(e.args, names[:len(e.args)], env, inner)
-        for p in definition.params[len(atoms):]:
-            default = p[1] if isinstance(p, tuple) else p.default
-            atoms.append("_UNDEF" if default is None else self.expr(default, {}, inner))
-        self.inlining.append(definition)
-        self.budget -= self.compiler.generator.small_census(definition)[1]
-        value = self.expr(definition.body, dict(zip(names, atoms)), inner)
-        self.inlining.pop()
-        self.line(f"{result} = {value}")
-        self.level -= 1
-        self.line("except BaseException as _stopped:")
-        self.line(f"    _add_frame(_stopped, len(_calls), {self.const((e.callee.name, e.pos))})")
-        self.line("    raise")
+        with self.call_frame(e):
+            inner = self.assign(f"{depth} + 1")
+            atoms = self.arguments(e.args, names[:len(e.args)], env, inner)
+            for p in definition.params[len(atoms):]:
+                default = p[1] if isinstance(p, tuple) else p.default
+                atoms.append("_UNDEF" if default is None else self.expr(default, {}, inner))
+            self.inlining.append(definition)
+            self.budget -= self.compiler.generator.small_census(definition)[1]
+            value = self.expr(definition.body, dict(zip(names, atoms)), inner)
+            self.inlining.pop()
+            self.line(f"{result} = {value}")
 
     def arguments(self, args: tuple[ast.Argument, ...], positional: tuple[str, ...], env: dict[str, str],
                   depth: str) -> list[str]:
@@ -1072,12 +1063,19 @@ class _Writer:
         the closures' call_user does). Its frame joins the TRACE of an error on the way out (as a
         builtin's does): the call stack is left as it is while all goes well."""
         self.line(f"if {depth} >= _MAXD: _recursion({target}.definition, {self.const(e.pos)})")
+        with self.call_frame(e):
+            inner = self.assign(f"{depth} + 1")
+            atoms = self.arguments(e.args, expected, env, inner)
+            passed = [atom if a.name is None else f"v_{a.name}={atom}" for a, atom in zip(e.args, atoms)]
+            self.line(f"{result} = {target}(_dyn, {inner}{''.join(', ' + a for a in passed)})")
+
+    @contextmanager
+    def call_frame(self, e: ast.Call) -> Iterator[None]:
+        """The code written inside runs as call `e`: what stops there names the call in its TRACE on
+        the way out (an OpenSCAD call frame, the call stack left alone while all goes well)."""
         self.line("try:")
         self.level += 1
-        inner = self.assign(f"{depth} + 1")
-        atoms = self.arguments(e.args, expected, env, inner)
-        passed = [atom if a.name is None else f"v_{a.name}={atom}" for a, atom in zip(e.args, atoms)]
-        self.line(f"{result} = {target}(_dyn, {inner}{''.join(', ' + a for a in passed)})")
+        yield
         self.level -= 1
         self.line("except BaseException as _stopped:")
         self.line(f"    _add_frame(_stopped, len(_calls), {self.const((e.callee.name, e.pos))})")
